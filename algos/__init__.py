@@ -1,0 +1,1 @@
+"""mademos.algos: policies, critics, PPO and DEMOS losses, rollout storage."""

@@ -1,0 +1,1 @@
+"""mademos.envs: robot assets, MuJoCo model building, terrains, tasks and batched simulation."""

@@ -1,0 +1,331 @@
+"""Building a MuJoCo model from a `Robot` with `mujoco.MjSpec`.
+
+MuJoCo's own URDF importer drops actuators, fixes the base and fails on `package://` paths, DAE
+meshes and invalid inertias, so the model is built here link by link: a free-floating base,
+one position actuator per motor, joint limits, ground, contact filtering, the sensors the tasks
+read, and the standing pose as keyframe 0 (`home`).
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+import trimesh
+import yourdfpy
+
+from mademos.errors import UrdfError
+from mademos.robot import Robot
+from mademos.urdf import UrdfWarning, repaired_inertial
+
+MUJOCO_MESH_FORMATS = (".stl", ".obj", ".msh")
+GROUND = "ground"
+HOME = "home"
+# Contact bits: robot geoms touch the ground always, each other only with self-collision on.
+GROUND_BITS = (1, 0)  # (contype, conaffinity)
+ROBOT_BITS = (0, 1)
+ROBOT_SELF_BITS = (2, 3)
+CONTACT_FOUND = 1 << int(mujoco.mjtConDataField.mjCONDATA_FOUND)
+
+
+@dataclass
+class BuilderConfig:
+    """How a robot becomes a MuJoCo model (defaults: the paper's PD gains).
+
+    Attributes:
+        kp: position-actuator stiffness [N m / rad].
+        kd: position-actuator damping [N m s / rad].
+        timestep: physics step [s].
+        armature: rotor inertia added to every motor joint [kg m^2]; keeps small links stable.
+        joint_damping: passive damping added to every motor joint [N m s / rad].
+        friction: sliding friction of robot and ground contacts.
+        self_collision: let the robot's own links collide with each other.
+        cylinders_as_capsules: collide URDF cylinders as capsules (much cheaper contacts).
+        drop_height: clearance [m] above the ground of the lowest point in the home pose.
+    """
+
+    kp: float = 40.0
+    kd: float = 1.0
+    timestep: float = 0.005
+    armature: float = 0.01
+    joint_damping: float = 0.0
+    friction: float = 1.0
+    self_collision: bool = False
+    cylinders_as_capsules: bool = True
+    drop_height: float = 0.002
+
+
+def add_plane(spec: mujoco.MjSpec, friction: float) -> None:
+    """The default ground: an infinite plane named `ground`."""
+    spec.worldbody.add_geom(
+        name=GROUND,
+        type=mujoco.mjtGeom.mjGEOM_PLANE,
+        size=[0, 0, 0.05],
+        friction=[friction, 0.005, 0.0001],
+        contype=GROUND_BITS[0],
+        conaffinity=GROUND_BITS[1],
+        rgba=[0.55, 0.6, 0.65, 1],
+    )
+
+
+def build_spec(
+    robot: Robot,
+    config: BuilderConfig | None = None,
+    add_ground: Callable[[mujoco.MjSpec, float], None] = add_plane,
+) -> mujoco.MjSpec:
+    """The robot, its ground and sensors as an `MjSpec`, before the home keyframe.
+
+    Args:
+        robot: the parsed robot.
+        config: builder settings.
+        add_ground: adds a geom named `ground` to the world (plane, heightfield...), given the
+            spec and the friction coefficient.
+    """
+    config = config or BuilderConfig()
+    spec = mujoco.MjSpec()
+    spec.modelname = robot.name
+    spec.option.timestep = config.timestep
+    spec.compiler.degree = False
+    spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_FALSE
+    spec.worldbody.add_light(
+        pos=[0, 0, 4], dir=[0, 0, -1], type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
+    )
+    add_ground(spec, config.friction)
+    meshes = _MeshLibrary(spec, robot)
+    root = spec.worldbody.add_body(name=robot.root, pos=[0, 0, 1.0])
+    root.add_freejoint(name="root")
+    root.add_site(name="imu", pos=[0, 0, 0])
+    _add_link(robot, robot.urdf.link_map[robot.root], root, config, meshes)
+    for motor in robot.motors:
+        _add_actuator(spec, robot, motor, config)
+    _add_sensors(spec, robot)
+    return spec
+
+
+def build_model(
+    robot: Robot,
+    config: BuilderConfig | None = None,
+    add_ground: Callable[[mujoco.MjSpec, float], None] = add_plane,
+    ground_height: float = 0.0,
+) -> mujoco.MjModel:
+    """The compiled model with keyframe 0 `home`: base height, standing angles, matching ctrl.
+
+    Args:
+        ground_height: height [m] of the ground under the origin, where the robot is placed.
+    """
+    config = config or BuilderConfig()
+    spec = build_spec(robot, config, add_ground)
+    model = _compile(spec, robot)
+    height = robot.base_height
+    if height is None:
+        height = _standing_height(model, robot) + config.drop_height
+    qpos = np.concatenate(
+        [[0.0, 0.0, ground_height + height, 1.0, 0.0, 0.0, 0.0], robot.default_pose]
+    )
+    spec.add_key(name=HOME, qpos=qpos, ctrl=robot.default_pose)
+    return _compile(spec, robot)
+
+
+def _compile(spec: mujoco.MjSpec, robot: Robot) -> mujoco.MjModel:
+    try:
+        return spec.compile()
+    except ValueError as err:
+        raise UrdfError(robot.path, f"MuJoCo cannot compile the model: {err}") from None
+
+
+def _add_link(
+    robot: Robot,
+    link: yourdfpy.Link,
+    body: mujoco.MjsBody,
+    config: BuilderConfig,
+    meshes: _MeshLibrary,
+) -> None:
+    mass, inertia = repaired_inertial(robot.path, link)
+    origin = _origin(link.inertial.origin if link.inertial is not None else None)
+    moments, axes = np.linalg.eigh(inertia)
+    if np.linalg.det(axes) < 0:
+        axes[:, 0] *= -1
+    body.mass = mass
+    body.ipos = origin[:3, 3]
+    body.iquat = _quat(origin[:3, :3] @ axes)
+    body.inertia = moments
+    bits = ROBOT_SELF_BITS if config.self_collision else ROBOT_BITS
+    for index, collision in enumerate(link.collisions):
+        _add_geom(robot, link.name, index, collision, body, bits, config, meshes)
+    for joint_name, child_name in robot.child_joints.get(link.name, ()):
+        joint = robot.urdf.joint_map[joint_name]
+        frame = _origin(joint.origin)
+        child = body.add_body(name=child_name, pos=frame[:3, 3], quat=_quat(frame[:3, :3]))
+        if joint.type in ("revolute", "continuous", "prismatic"):
+            motor = robot.joints[joint_name]
+            kind = (
+                mujoco.mjtJoint.mjJNT_SLIDE
+                if joint.type == "prismatic"
+                else mujoco.mjtJoint.mjJNT_HINGE
+            )
+            axis = joint.axis if joint.axis is not None else np.array([1.0, 0.0, 0.0])
+            mj_joint = child.add_joint(
+                name=joint_name,
+                type=kind,
+                axis=axis,
+                armature=config.armature,
+                damping=config.joint_damping + _urdf_damping(joint),
+            )
+            if np.isfinite(motor.lower):
+                mj_joint.range = [motor.lower, motor.upper]
+                mj_joint.limited = mujoco.mjtLimited.mjLIMITED_TRUE
+        elif joint.type != "fixed":
+            raise UrdfError(
+                robot.path,
+                f"joint '{joint_name}' has type '{joint.type}', which mademos does not simulate",
+            )
+        _add_link(robot, robot.urdf.link_map[child_name], child, config, meshes)
+
+
+def _add_geom(robot, link_name, index, collision, body, bits, config, meshes) -> None:
+    geometry = collision.geometry
+    frame = _origin(collision.origin)
+    geom = body.add_geom(
+        name=f"{link_name}_collision_{index}",
+        pos=frame[:3, 3],
+        quat=_quat(frame[:3, :3]),
+        contype=bits[0],
+        conaffinity=bits[1],
+        friction=[config.friction, 0.005, 0.0001],
+        rgba=[0.8, 0.45, 0.2, 1],
+    )
+    if geometry.box is not None:
+        geom.type = mujoco.mjtGeom.mjGEOM_BOX
+        geom.size = np.asarray(geometry.box.size) / 2
+    elif geometry.sphere is not None:
+        geom.type = mujoco.mjtGeom.mjGEOM_SPHERE
+        geom.size = [geometry.sphere.radius, 0, 0]
+    elif geometry.cylinder is not None:
+        capsule = config.cylinders_as_capsules
+        geom.type = mujoco.mjtGeom.mjGEOM_CAPSULE if capsule else mujoco.mjtGeom.mjGEOM_CYLINDER
+        geom.size = [geometry.cylinder.radius, geometry.cylinder.length / 2, 0]
+    elif geometry.mesh is not None:
+        geom.type = mujoco.mjtGeom.mjGEOM_MESH
+        geom.meshname = meshes.add(link_name, geometry.mesh)
+    else:
+        raise UrdfError(robot.path, f"link '{link_name}' has a collision with no geometry")
+
+
+def _add_actuator(
+    spec: mujoco.MjSpec, robot: Robot, motor_name: str, config: BuilderConfig
+) -> None:
+    motor = robot.joints[motor_name]
+    actuator = spec.add_actuator(
+        name=motor_name, target=motor_name, trntype=mujoco.mjtTrn.mjTRN_JOINT
+    )
+    actuator.set_to_position(kp=config.kp, kv=config.kd)
+    if np.isfinite(motor.lower):
+        actuator.ctrlrange = [motor.lower, motor.upper]
+        actuator.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+    if np.isfinite(motor.effort):
+        actuator.forcerange = [-motor.effort, motor.effort]
+        actuator.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+
+
+def _add_sensors(spec: mujoco.MjSpec, robot: Robot) -> None:
+    """Base IMU (orientation, gyro, local linear velocity) and ground contacts.
+
+    `contact_<link>` counts contacts between that link's geoms and the ground: one per foot,
+    and one per other link that has collision geometry (for body-contact terminations).
+    """
+    site = mujoco.mjtObj.mjOBJ_SITE
+    spec.add_sensor(
+        name="base_quat",
+        type=mujoco.mjtSensor.mjSENS_FRAMEQUAT,
+        objtype=mujoco.mjtObj.mjOBJ_BODY,
+        objname=robot.root,
+    )
+    spec.add_sensor(
+        name="base_gyro", type=mujoco.mjtSensor.mjSENS_GYRO, objtype=site, objname="imu"
+    )
+    spec.add_sensor(
+        name="base_linvel", type=mujoco.mjtSensor.mjSENS_VELOCIMETER, objtype=site, objname="imu"
+    )
+    for link in robot.urdf.robot.links:
+        if link.collisions:
+            spec.add_sensor(
+                name=f"contact_{link.name}",
+                type=mujoco.mjtSensor.mjSENS_CONTACT,
+                objtype=mujoco.mjtObj.mjOBJ_BODY,
+                objname=link.name,
+                reftype=mujoco.mjtObj.mjOBJ_GEOM,
+                refname=GROUND,
+                intprm=[CONTACT_FOUND, 0, 1],  # dataspec, reduce, num,
+            )
+
+
+def _standing_height(model: mujoco.MjModel, robot: Robot) -> float:
+    """Root height that puts the lowest robot geom point of the standing pose at z = 0."""
+    data = mujoco.MjData(model)
+    data.qpos[:] = np.concatenate([[0, 0, 0, 1, 0, 0, 0], robot.default_pose])
+    mujoco.mj_kinematics(model, data)
+    robot_geoms = model.geom_bodyid > 0
+    centers = model.geom_aabb[:, :3]
+    halves = model.geom_aabb[:, 3:]
+    lowest = np.inf
+    for g in np.flatnonzero(robot_geoms):
+        rotation = data.geom_xmat[g].reshape(3, 3)
+        center_z = data.geom_xpos[g, 2] + rotation[2] @ centers[g]
+        lowest = min(lowest, center_z - np.abs(rotation[2]) @ halves[g])
+    if not np.isfinite(lowest):
+        raise UrdfError(robot.path, "has no collision geometry to stand on")
+    return float(-lowest)
+
+
+class _MeshLibrary:
+    """Adds each mesh (file and scale) to the spec once, converting formats MuJoCo cannot read."""
+
+    def __init__(self, spec: mujoco.MjSpec, robot: Robot):
+        self.spec, self.robot = spec, robot
+        self.names: dict[tuple, str] = {}
+
+    def add(self, link: str, mesh: yourdfpy.Mesh) -> str:
+        """Returns the spec's name for the mesh, adding it on first use."""
+        scale = np.ones(3) * (1.0 if mesh.scale is None else np.asarray(mesh.scale, dtype=float))
+        key = (mesh.filename, *scale.tolist())
+        if key in self.names:
+            return self.names[key]
+        path = self.robot.mesh_paths[mesh.filename]
+        name = f"mesh{len(self.names)}_{path.stem}"
+        self.names[key] = name
+        if path.suffix.lower() in MUJOCO_MESH_FORMATS:
+            self.spec.add_mesh(name=name, file=str(path), scale=scale)
+            return name
+        try:
+            data = trimesh.load(str(path), force="mesh").export(file_type="stl")
+        except Exception as err:
+            raise UrdfError(
+                self.robot.path, f"link '{link}' uses mesh '{path}', which cannot be read: {err}"
+            ) from None
+        warnings.warn(
+            UrdfWarning(
+                f"{self.robot.path}: link '{link}' uses {path.suffix} mesh '{path.name}'; "
+                "converted to STL"
+            ),
+            stacklevel=2,
+        )
+        self.spec.assets = {**self.spec.assets, f"{name}.stl": data}
+        self.spec.add_mesh(name=name, file=f"{name}.stl", scale=scale)
+        return name
+
+
+def _urdf_damping(joint: yourdfpy.Joint) -> float:
+    return float(joint.dynamics.damping or 0.0) if joint.dynamics is not None else 0.0
+
+
+def _origin(matrix: np.ndarray | None) -> np.ndarray:
+    return np.eye(4) if matrix is None else np.asarray(matrix, dtype=float)
+
+
+def _quat(rotation: np.ndarray) -> np.ndarray:
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, np.ascontiguousarray(rotation, dtype=float).reshape(9))
+    return quat

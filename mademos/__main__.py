@@ -1,0 +1,5 @@
+import sys
+
+from mademos.cli import main
+
+sys.exit(main())

@@ -1,0 +1,68 @@
+"""The `mademos` command. Every bad input ends with one message on stderr and exit status 2."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import warnings
+from collections.abc import Sequence
+
+from mademos.errors import MademosError
+from mademos.robot import Robot
+
+EXIT_BAD_INPUT = 2
+
+
+def branches_command(args: argparse.Namespace) -> None:
+    """Prints a robot's kinematic tree and its branches (or JSON with --json)."""
+    robot = Robot.resolve(args.robot)
+    if args.json:
+        print(
+            json.dumps(
+                {
+                    "robot": robot.name,
+                    "motors": list(robot.motors),
+                    "branches": {name: list(joints) for name, joints in robot.branches.items()},
+                },
+                indent=2,
+            )
+        )
+        return
+    counts = f"{robot.num_motors} motors, {len(robot.branches)} branches"
+    print(f"robot {robot.name}: {counts} ({robot.path})")
+    print("\nkinematic tree:")
+    for line in robot.tree_lines():
+        print("  " + line)
+    width = max(len(name) for name in robot.branches)
+    print("\nbranches:")
+    for name, joints in robot.branches.items():
+        print(f"  {name:<{width}}  {len(joints):>2}  {', '.join(joints)}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="mademos", description=__doc__)
+    commands = parser.add_subparsers(dest="command", required=True)
+    branches = commands.add_parser("branches", help="show a robot's kinematic tree and branches")
+    branches.add_argument(
+        "robot", help="a bundled robot (quadruped, humanoid, quadruped_arm) or a URDF path"
+    )
+    branches.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    branches.set_defaults(run=branches_command)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("default")
+            args.run(args)
+    except MademosError as err:
+        print(f"mademos: error: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

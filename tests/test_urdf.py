@@ -1,0 +1,131 @@
+"""Bad URDFs give one clear error naming the file and the element; repairable ones warn."""
+
+from __future__ import annotations
+
+import pytest
+
+from mademos import Robot, UrdfError
+from mademos.urdf import UrdfWarning
+
+from .conftest import urdf_text
+
+R = "revolute"
+LEG = [("hip", R, "base", "thigh"), ("knee", R, "thigh", "shin")]
+
+
+def raises(path, *fragments):
+    with pytest.raises(UrdfError) as info:
+        Robot.from_urdf(path)
+    message = str(info.value)
+    assert str(path) in message
+    for fragment in fragments:
+        assert fragment in message
+    return message
+
+
+def test_missing_file(tmp_path):
+    raises(tmp_path / "absent.urdf", "no such file")
+
+
+def test_malformed_xml(write_urdf):
+    raises(write_urdf('<robot name="x"><link name="a"></robot>'), "malformed XML")
+
+
+def test_not_a_robot(write_urdf):
+    raises(write_urdf("<mujoco/>"), "<mujoco>", "<robot>")
+
+
+def test_joint_with_missing_child_link(write_urdf):
+    text = urdf_text(LEG, links=["base", "thigh"])
+    raises(write_urdf(text), "joint 'knee'", "child link 'shin'", "does not exist")
+
+
+def test_joint_with_missing_parent_link(write_urdf):
+    text = urdf_text([("hip", R, "ghost", "thigh")], links=["base", "thigh"])
+    raises(write_urdf(text), "joint 'hip'", "parent link 'ghost'")
+
+
+def test_cycle(write_urdf):
+    text = urdf_text([("a", R, "base", "l1"), ("b", R, "l1", "l2"), ("c", R, "l2", "l1b")])
+    text = text.replace('<child link="l1b"/>', '<child link="base"/>').replace(
+        '<link name="l1b">', '<link name="spare">'
+    )
+    raises(write_urdf(text), "cycle")
+
+
+def test_link_with_two_parents(write_urdf):
+    text = urdf_text([("a", R, "base", "l1"), ("b", R, "base", "l2"), ("c", R, "l2", "l1x")])
+    text = text.replace('<child link="l1x"/>', '<child link="l1"/>')
+    raises(write_urdf(text), "link 'l1' is the child of two joints")
+
+
+def test_no_actuated_joints(write_urdf):
+    raises(write_urdf([("mount", "fixed", "base", "camera")]), "no actuated joints")
+
+
+def test_unknown_joint_type(write_urdf):
+    raises(write_urdf([("hip", "spherical", "base", "thigh")]), "joint 'hip'", "unknown type")
+
+
+def test_missing_mesh(write_urdf):
+    mesh = '<collision><geometry><mesh filename="package://pkg/meshes/shin.stl"/></geometry></collision>'
+    text = urdf_text(
+        LEG,
+        link_xml={
+            "shin": '<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" '
+            'ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>' + mesh
+        },
+    )
+    raises(write_urdf(text), "link 'shin'", "package://pkg/meshes/shin.stl", "not found")
+
+
+@pytest.mark.parametrize("use", ['name="&xxe;"', 'name="test">&xxe;<!-- -->'])
+def test_external_entities_are_never_expanded(write_urdf, tmp_path, use):
+    secret = tmp_path / "secret.txt"
+    secret.write_text("do not read")
+    text = (
+        urdf_text(LEG)
+        .replace(
+            '<?xml version="1.0"?>',
+            f'<?xml version="1.0"?>\n<!DOCTYPE robot [<!ENTITY xxe SYSTEM "file://{secret}">]>',
+        )
+        .replace('name="test">', use if use.endswith("-->") else use + ">")
+    )
+    message = raises(write_urdf(text), "entit")
+    assert "do not read" not in message
+
+
+def test_lower_limit_above_upper(write_urdf):
+    text = urdf_text(LEG).replace('lower="-1" upper="1"', 'lower="1" upper="-1"', 1)
+    raises(write_urdf(text), "joint 'hip'", "lower limit")
+
+
+def test_bad_attribute_value(write_urdf):
+    text = urdf_text(LEG).replace('effort="10"', 'effort="lots"', 1)
+    raises(write_urdf(text), "cannot read element values")
+
+
+def inertial_xml(mass, ixx, iyy, izz):
+    return (
+        f'<inertial><mass value="{mass}"/><inertia ixx="{ixx}" ixy="0" ixz="0" iyy="{iyy}" '
+        f'iyz="0" izz="{izz}"/></inertial>'
+    )
+
+
+@pytest.mark.parametrize(
+    "inertial",
+    [inertial_xml(0, 0, 0, 0), inertial_xml(1, 1, 0.01, 0.01), inertial_xml(1, -0.01, 0.01, 0.01)],
+    ids=["zero", "triangle-inequality", "negative"],
+)
+def test_invalid_inertia_is_repaired_with_a_warning(write_urdf, inertial):
+    from mademos.envs.builder import build_model
+
+    sphere = '<collision><geometry><sphere radius="0.05"/></geometry></collision>'
+    robot = Robot.from_urdf(write_urdf(LEG, link_xml={"shin": inertial + sphere}))
+    with pytest.warns(UrdfWarning, match="link 'shin'"):
+        model = build_model(robot)
+    assert model.nu == 2
+    shin = model.body("shin").id
+    moments = model.body_inertia[shin]
+    assert model.body_mass[shin] > 0 and (moments > 0).all()
+    assert moments.max() <= moments.sum() - moments.max() + 1e-12
