@@ -24,6 +24,7 @@ from mademos.urdf import UrdfWarning, repaired_inertial
 MUJOCO_MESH_FORMATS = (".stl", ".obj", ".msh")
 GROUND = "ground"
 HOME = "home"
+STUCK_PREFIX = "stuck_"  # joint equalities that hold a motor still (motor_stuck malfunction)
 # Contact bits: robot geoms touch the ground always, each other only with self-collision on.
 GROUND_BITS = (1, 0)  # (contype, conaffinity)
 ROBOT_BITS = (0, 1)
@@ -78,6 +79,9 @@ def build_spec(
 ) -> mujoco.MjSpec:
     """The robot, its ground and sensors as an `MjSpec`, before the home keyframe.
 
+    Each motor also gets an inactive joint equality `stuck_<motor>`, so that a stuck motor can
+    be simulated at run time by switching it on, without rebuilding the model.
+
     Args:
         robot: the parsed robot.
         config: builder settings.
@@ -101,6 +105,10 @@ def build_spec(
     _add_link(robot, robot.urdf.link_map[robot.root], root, config, meshes)
     for motor in robot.motors:
         _add_actuator(spec, robot, motor, config)
+        # inactive until a malfunction switches it on (eq_active is part of the physics state)
+        spec.add_equality(
+            name=f"{STUCK_PREFIX}{motor}", type=mujoco.mjtEq.mjEQ_JOINT, name1=motor, active=False
+        )
     _add_sensors(spec, robot)
     return spec
 

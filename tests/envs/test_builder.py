@@ -6,9 +6,9 @@ import mujoco
 import numpy as np
 import pytest
 import trimesh
-from mademos.envs.builder import HOME, BuilderConfig, build_model
 
 from mademos import Robot
+from mademos.envs.builder import HOME, BuilderConfig, build_model
 from mademos.urdf import UrdfWarning
 
 from ..conftest import INERTIAL, urdf_text

@@ -1,0 +1,10 @@
+# The humanoid on the paper's terrain; a small biped, so slopes and steps are gentler.
+extends: humanoid_flat
+terrain:
+  max_slope: 0.25
+  max_step: 0.08
+  max_rough: 0.04
+domain_rand:
+  variants: 8
+  push_interval_s: 15.0
+  push_velocity: 0.3

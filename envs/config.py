@@ -1,0 +1,211 @@
+"""Typed environment config. Defaults are the paper's settings; `configs/envs/*.yaml` fill in
+each registered env (robot, gait, reward scales)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from mademos.envs.terrain import TerrainConfig
+
+
+@dataclass
+class SimConfig:
+    """Physics. The policy runs at 1 / (timestep * substeps) = 50 Hz by default (paper).
+
+    Attributes:
+        timestep: physics step [s].
+        substeps: physics steps per control step.
+        nthread: worker threads stepping the batch.
+        kp, kd: position-actuator PD gains (paper: 40 and 1).
+        armature: rotor inertia added to each motor joint [kg m^2].
+        friction: nominal ground and robot friction.
+        self_collision: robot links collide with each other.
+    """
+
+    timestep: float = 0.005
+    substeps: int = 4
+    nthread: int = 2
+    kp: float = 40.0
+    kd: float = 1.0
+    armature: float = 0.01
+    friction: float = 1.0
+    self_collision: bool = False
+
+    def __post_init__(self):
+        if self.timestep <= 0 or self.substeps < 1 or self.nthread < 1:
+            raise ValueError("timestep must be positive, substeps and nthread at least 1")
+
+
+@dataclass
+class ControlConfig:
+    """Actions are offsets from the standing pose: target = default + action_scale * action.
+
+    Attributes:
+        action_scale: radians (or metres) per unit of action.
+    """
+
+    action_scale: float = 0.25
+
+    def __post_init__(self):
+        if self.action_scale <= 0:
+            raise ValueError("action_scale must be positive")
+
+
+@dataclass
+class CommandConfig:
+    """The velocity target. Fixed forward velocity by default; optional random commands.
+
+    Attributes:
+        forward_velocity: the fixed forward target [m/s] along the robot's heading.
+        random: sample (vx, vy, yaw rate) commands; adds a `command` observation category.
+        vx_range, vy_range, yaw_range: sampling ranges [m/s, m/s, rad/s].
+        resample_s: seconds between command resamples.
+    """
+
+    forward_velocity: float = 0.5
+    random: bool = False
+    vx_range: tuple[float, float] = (-0.5, 1.0)
+    vy_range: tuple[float, float] = (-0.3, 0.3)
+    yaw_range: tuple[float, float] = (-1.0, 1.0)
+    resample_s: float = 10.0
+
+
+@dataclass
+class JointGait:
+    """A motor's reference trajectory: default + amplitude * sin(2 pi (phase_clock + phase))."""
+
+    amplitude: float = 0.0
+    phase: float = 0.0
+
+
+@dataclass
+class GaitConfig:
+    """The periodic reference gait that the style reward tracks (we have no motion capture).
+
+    Attributes:
+        period: gait cycle [s]; the clock observation runs at this period.
+        joints: motor name -> its reference swing; motors not listed hold their default.
+        feet: foot link -> phase offset; a foot is in stance while (clock + offset) mod 1 < duty.
+        duty: stance fraction of the cycle.
+    """
+
+    period: float = 0.5
+    joints: dict[str, JointGait] = field(default_factory=dict)
+    feet: dict[str, float] = field(default_factory=dict)
+    duty: float = 0.5
+
+    def __post_init__(self):
+        if self.period <= 0 or not 0 < self.duty < 1:
+            raise ValueError("gait period must be positive and duty in (0, 1)")
+
+
+@dataclass
+class RewardConfig:
+    """Reward = task terms + style terms; each term's scale multiplies its value times dt.
+
+    Attributes:
+        scales: term name -> weight; terms with weight 0 are not computed.
+        tracking_sigma: velocity-tracking kernel width [(m/s)^2].
+        pose_sigma: gait-pose kernel width [rad^2].
+        soft_limit: fraction of the joint range beyond which the joint-limit term counts.
+        only_positive: clip the summed reward at zero (legged_gym's default).
+    """
+
+    scales: dict[str, float] = field(
+        default_factory=lambda: {
+            "tracking_lin_vel": 1.0,
+            "tracking_ang_vel": 0.5,
+            "lin_vel_z": -2.0,
+            "ang_vel_xy": -0.05,
+            "orientation": -1.0,
+            "torques": -1e-4,
+            "action_rate": -0.01,
+            "dof_pos_limits": -5.0,
+            "collision": -1.0,
+            "gait_pose": 0.5,
+            "gait_contact": 0.3,
+        }
+    )
+    tracking_sigma: float = 0.25
+    pose_sigma: float = 0.05
+    soft_limit: float = 0.9
+    only_positive: bool = True
+
+
+@dataclass
+class TerminationConfig:
+    """When an episode ends early.
+
+    Attributes:
+        max_tilt: base tilt from upright [rad] beyond which the robot has fallen.
+        min_height: base height above the terrain [m] below which it has fallen.
+        contact_links: links (name substrings) whose ground contact ends the episode; empty:
+            the root link.
+        penalized_links: links (name substrings) whose ground contact is penalized (the
+            `collision` term).
+    """
+
+    max_tilt: float = 1.0
+    min_height: float = 0.12
+    contact_links: list[str] = field(default_factory=list)
+    penalized_links: list[str] = field(default_factory=list)
+
+
+@dataclass
+class DomainRandConfig:
+    """Randomization for robust policies.
+
+    Attributes:
+        variants: model variants with randomized friction / added mass (0: none).
+        friction_range: friction coefficient range of the variants.
+        added_mass_range: mass [kg] added to the base in the variants.
+        push_interval_s: seconds between pushes (0: no pushes).
+        push_velocity: largest horizontal base velocity change of a push [m/s].
+        init_joint_noise: uniform noise on initial joint angles [rad].
+    """
+
+    variants: int = 0
+    friction_range: tuple[float, float] = (0.5, 1.25)
+    added_mass_range: tuple[float, float] = (-1.0, 1.0)
+    push_interval_s: float = 0.0
+    push_velocity: float = 0.5
+    init_joint_noise: float = 0.05
+
+
+@dataclass
+class EnvConfig:
+    """One registered environment.
+
+    Attributes:
+        robot: a bundled robot name or a URDF path.
+        branches: optional branch override (name -> joints).
+        feet: optional foot links (default: leaves of leg branches).
+        episode_length_s: episode length [s] (paper: 20 s).
+        dof_vel_scale: joint velocities are observed times this.
+        terrain: heightfield terrain, or None for a flat plane.
+        curriculum: move robots between terrain levels by how far they walk.
+    """
+
+    robot: str = "quadruped"
+    branches: dict[str, list[str]] | None = None
+    feet: list[str] | None = None
+    episode_length_s: float = 20.0
+    dof_vel_scale: float = 0.05
+    sim: SimConfig = field(default_factory=SimConfig)
+    control: ControlConfig = field(default_factory=ControlConfig)
+    commands: CommandConfig = field(default_factory=CommandConfig)
+    gait: GaitConfig = field(default_factory=GaitConfig)
+    rewards: RewardConfig = field(default_factory=RewardConfig)
+    termination: TerminationConfig = field(default_factory=TerminationConfig)
+    domain_rand: DomainRandConfig = field(default_factory=DomainRandConfig)
+    terrain: TerrainConfig | None = None
+    curriculum: bool = True
+
+    def __post_init__(self):
+        if self.episode_length_s <= 0:
+            raise ValueError("episode_length_s must be positive")
+
+    @property
+    def dt(self) -> float:
+        """Control period [s]."""
+        return self.sim.timestep * self.sim.substeps

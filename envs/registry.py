@@ -1,0 +1,61 @@
+"""Registered environments: one YAML file per env in `configs/envs/`, built by `make`."""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from mademos.config import build, load_yaml, merge
+from mademos.envs.config import EnvConfig
+from mademos.envs.locomotion import LocomotionEnv
+from mademos.errors import ConfigError
+
+CUSTOM = "terrain"  # make("terrain", urdf=PATH): any URDF on the default terrain env
+
+
+def env_config_dir() -> Path:
+    return Path(str(resources.files("mademos.configs") / "envs"))
+
+
+def registered() -> list[str]:
+    """Names of the registered envs (`quadruped_flat`, `humanoid_terrain`, ...)."""
+    return sorted(p.stem for p in env_config_dir().glob("*.yaml") if not p.stem.startswith("_"))
+
+
+def load_env_dict(name_or_path: str | Path) -> dict[str, Any]:
+    """The raw config dict of a registered env or an env YAML file, `extends:` resolved."""
+    path = Path(name_or_path)
+    if path.suffix not in (".yaml", ".yml"):
+        if str(name_or_path) not in registered():
+            raise ConfigError(
+                f"unknown env '{name_or_path}'; registered: {', '.join(registered())}"
+            )
+        path = env_config_dir() / f"{name_or_path}.yaml"
+    data = load_yaml(path)
+    parent = data.pop("extends", None)
+    if parent is not None:
+        parent_path = path.parent / f"{parent}.yaml"
+        data = merge(load_env_dict(parent_path if parent_path.exists() else parent), data)
+    return data
+
+
+def env_config(name: str, overrides: dict[str, Any] | None = None) -> EnvConfig:
+    """The typed config of env `name` with nested `overrides` merged in."""
+    overrides = dict(overrides or {})
+    urdf = overrides.pop("urdf", None)
+    data = load_env_dict("_terrain" if name == CUSTOM else name)
+    if urdf is not None:
+        data["robot"] = str(urdf)
+    return build(EnvConfig, merge(data, overrides), where=f"env '{name}'")
+
+
+def make(name: str, num_envs: int = 1, seed: int | None = None, **overrides: Any) -> LocomotionEnv:
+    """A batched env of `num_envs` robots.
+
+    Args:
+        name: a registered env, `terrain` (with `urdf=PATH`) or a path to an env YAML file.
+        overrides: nested config values, e.g. `sim={"nthread": 1}`, `terrain=None`.
+    """
+    config = env_config(name, overrides)
+    return LocomotionEnv(config, num_envs=num_envs, seed=seed, name=Path(str(name)).stem)

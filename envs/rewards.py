@@ -1,0 +1,125 @@
+"""Reward terms: each a named `_reward_<name>` function of the step's quantities, weighted by a
+config scale times dt, and logged on its own. Task terms track the velocity target and
+regularize; style terms track the reference gait (the paper's style reward without mocap)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from mademos.envs.config import RewardConfig
+
+
+@dataclass
+class StepQuantities:
+    """What the reward terms read, for N robots, n motors and F feet.
+
+    Attributes:
+        lin_vel: [N, 3] base linear velocity in the base frame [m/s].
+        ang_vel: [N, 3] base angular velocity in the base frame [rad/s].
+        gravity: [N, 3] gravity direction in the base frame (unit vector).
+        q: [N, n] joint positions [rad].
+        qd: [N, n] joint velocities [rad/s].
+        torques: [N, n] actuator torques [N m].
+        actions: [N, n] this step's actions.
+        last_actions: [N, n] the previous step's actions.
+        contacts: [N, F] feet touching the ground.
+        body_contacts: [N] number of penalized links touching the ground.
+        command: [N, 3] target (vx, vy, yaw rate) in the base frame.
+        q_ref: [N, n] reference gait joint positions.
+        stance_ref: [N, F] reference gait: foot should be on the ground.
+    """
+
+    lin_vel: np.ndarray
+    ang_vel: np.ndarray
+    gravity: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    torques: np.ndarray
+    actions: np.ndarray
+    last_actions: np.ndarray
+    contacts: np.ndarray
+    body_contacts: np.ndarray
+    command: np.ndarray
+    q_ref: np.ndarray
+    stance_ref: np.ndarray
+
+
+class Rewards:
+    """The weighted sum of the configured terms.
+
+    Args:
+        config: scales and kernel widths.
+        lower, upper: [n] joint limits (±inf where unlimited).
+        dt: control period [s]; every scale is multiplied by it.
+    """
+
+    def __init__(self, config: RewardConfig, lower: np.ndarray, upper: np.ndarray, dt: float):
+        self.config = config
+        unknown = [name for name in config.scales if not hasattr(self, f"_reward_{name}")]
+        if unknown:
+            known = sorted(
+                n.removeprefix("_reward_") for n in dir(self) if n.startswith("_reward_")
+            )
+            raise ValueError(f"unknown reward terms {unknown}; known: {known}")
+        self.terms = [
+            (name, getattr(self, f"_reward_{name}"), scale * dt)
+            for name, scale in config.scales.items()
+            if scale != 0
+        ]
+        middle = np.where(np.isfinite(lower + upper), (lower + upper) / 2, 0.0)
+        half = np.where(np.isfinite(upper - lower), (upper - lower) / 2 * config.soft_limit, np.inf)
+        self.soft_lower, self.soft_upper = middle - half, middle + half
+
+    @property
+    def names(self) -> list[str]:
+        return [name for name, _, _ in self.terms]
+
+    def compute(self, s: StepQuantities) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """Returns (reward [N], {term: weighted value [N]})."""
+        values = {name: weight * term(s) for name, term, weight in self.terms}
+        total = np.sum(list(values.values()), axis=0) if values else np.zeros(len(s.q))
+        if self.config.only_positive:
+            total = np.maximum(total, 0.0)
+        return total, values
+
+    def _reward_tracking_lin_vel(self, s: StepQuantities) -> np.ndarray:
+        error = np.sum((s.command[:, :2] - s.lin_vel[:, :2]) ** 2, axis=1)
+        return np.exp(-error / self.config.tracking_sigma)
+
+    def _reward_tracking_ang_vel(self, s: StepQuantities) -> np.ndarray:
+        error = (s.command[:, 2] - s.ang_vel[:, 2]) ** 2
+        return np.exp(-error / self.config.tracking_sigma)
+
+    def _reward_lin_vel_z(self, s: StepQuantities) -> np.ndarray:
+        return s.lin_vel[:, 2] ** 2
+
+    def _reward_ang_vel_xy(self, s: StepQuantities) -> np.ndarray:
+        return np.sum(s.ang_vel[:, :2] ** 2, axis=1)
+
+    def _reward_orientation(self, s: StepQuantities) -> np.ndarray:
+        return np.sum(s.gravity[:, :2] ** 2, axis=1)
+
+    def _reward_torques(self, s: StepQuantities) -> np.ndarray:
+        return np.sum(s.torques**2, axis=1)
+
+    def _reward_action_rate(self, s: StepQuantities) -> np.ndarray:
+        return np.sum((s.actions - s.last_actions) ** 2, axis=1)
+
+    def _reward_dof_pos_limits(self, s: StepQuantities) -> np.ndarray:
+        below = np.clip(self.soft_lower - s.q, 0.0, None)
+        above = np.clip(s.q - self.soft_upper, 0.0, None)
+        return np.sum(below + above, axis=1)
+
+    def _reward_collision(self, s: StepQuantities) -> np.ndarray:
+        return s.body_contacts.astype(np.float64)
+
+    def _reward_gait_pose(self, s: StepQuantities) -> np.ndarray:
+        error = np.mean((s.q - s.q_ref) ** 2, axis=1)
+        return np.exp(-error / self.config.pose_sigma)
+
+    def _reward_gait_contact(self, s: StepQuantities) -> np.ndarray:
+        if s.contacts.shape[1] == 0:
+            return np.zeros(len(s.q))
+        return np.mean(s.contacts == s.stance_ref, axis=1)

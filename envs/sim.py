@@ -1,0 +1,159 @@
+"""N robots stepped together in C threads with `mujoco.rollout`, no Python loop over robots.
+
+The whole batch lives in one array of MuJoCo physics states [N, nstate]; each control step is
+one rollout call of `substeps` physics steps with the control held. Domain randomization of
+model fields (friction, added mass) uses a few model variants that robots are assigned to.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Sequence
+
+import mujoco
+import numpy as np
+from mujoco import rollout
+
+FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
+COMPONENTS = sorted(
+    (
+        c
+        for c in mujoco.mjtState.__members__.values()
+        if int(c) & int(FULL) and int(c).bit_count() == 1
+    ),
+    key=int,
+)
+MAX_SPEED = 1e3  # |qvel| above this (rad/s or m/s) is treated as a diverged simulation
+
+
+def state_slices(model: mujoco.MjModel) -> dict[str, slice]:
+    """Where each component (`time`, `qpos`, `qvel`, ...) sits in a full physics state."""
+    slices, start = {}, 0
+    for component in COMPONENTS:
+        size = mujoco.mj_stateSize(model, component)
+        name = component.name.removeprefix("mjSTATE_").lower()
+        slices[name] = slice(start, start + size)
+        start += size
+    return slices
+
+
+class BatchedSim:
+    """N copies of one model, each in its own physics state.
+
+    Attributes:
+        model: the compiled model (variant 0); its sizes hold for every variant.
+        variants: the model variants ([V] models that differ only in randomized fields).
+        variant: [N] index into `variants` per robot.
+        state: [N, nstate] the full physics states (time, qpos, qvel, act, ...).
+        sensordata: [N, nsensordata] the sensors after the last step.
+        substeps: physics steps per control step.
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        num_envs: int,
+        substeps: int,
+        nthread: int,
+        variants: Sequence[mujoco.MjModel] | None = None,
+    ):
+        self.model = model
+        self.variants = list(variants) if variants else [model]
+        self.num_envs, self.substeps = num_envs, substeps
+        self.slices = state_slices(model)
+        self.nstate = mujoco.mj_stateSize(model, FULL)
+        self.variant = np.zeros(num_envs, dtype=np.int64)
+        data = mujoco.MjData(model)
+        mujoco.mj_resetDataKeyframe(model, data, 0)
+        self.home_state = np.empty(self.nstate)
+        mujoco.mj_getState(model, data, self.home_state, FULL)
+        self.state = np.tile(self.home_state, (num_envs, 1))
+        self.sensordata = np.zeros((num_envs, model.nsensordata))
+        self._threads = max(1, min(nthread, num_envs))
+        self._runner = rollout.Rollout(nthread=self._threads)
+        self._datas = [mujoco.MjData(model) for _ in range(self._threads)]
+        self._out_state = np.empty((num_envs, substeps, self.nstate))
+        self._out_sensors = np.empty((num_envs, substeps, model.nsensordata))
+        self._models = [self.variants[0]] * num_envs
+        self._control = np.empty((num_envs, substeps, model.nu))
+
+    @staticmethod
+    def make_variants(
+        model: mujoco.MjModel,
+        count: int,
+        rng: np.random.Generator,
+        friction: tuple[float, float] | None,
+        added_mass: tuple[float, float] | None,
+        body: int = 1,
+    ) -> list[mujoco.MjModel]:
+        """`count` copies of `model` with friction scaled and mass added to `body` at random."""
+        variants = []
+        for _ in range(count):
+            variant = copy.deepcopy(model)
+            if friction is not None:
+                variant.geom_friction[:, 0] = rng.uniform(*friction)
+            if added_mass is not None:
+                variant.body_mass[body] += rng.uniform(*added_mass)
+            variants.append(variant)
+        return variants
+
+    def assign_variants(self, ids: np.ndarray, variants: np.ndarray) -> None:
+        """Puts robots `ids` [K] on model variants `variants` [K]."""
+        self.variant[ids] = variants
+        for i, v in zip(ids.tolist(), variants.tolist(), strict=True):
+            self._models[i] = self.variants[v]
+
+    def view(self, name: str, ids: np.ndarray | slice = slice(None)) -> np.ndarray:
+        """The `name` component (`time`, `qpos`, `qvel`, ...) of robots `ids`: [K, size]."""
+        return self.state[ids, self.slices[name]]
+
+    def step(self, ctrl: np.ndarray) -> np.ndarray:
+        """Advances every robot by `substeps` physics steps holding ctrl [N, nu].
+
+        Returns:
+            diverged: [N] bool, robots whose state became non-finite, too fast, or was reset
+            by MuJoCo's own instability check (its clock jumped back).
+        """
+        before = self.state[:, self.slices["time"]][:, 0].copy()
+        self._control[:] = ctrl[:, None, :]
+        self._runner.rollout(
+            self._models,
+            self._datas,
+            self.state,
+            self._control,
+            nstep=self.substeps,
+            state=self._out_state,
+            sensordata=self._out_sensors,
+            skip_checks=True,
+        )
+        self.state[:] = self._out_state[:, -1]
+        self.sensordata[:] = self._out_sensors[:, -1]
+        time = self.state[:, self.slices["time"]][:, 0]
+        qvel = self.state[:, self.slices["qvel"]]
+        finite = np.isfinite(self.state).all(axis=1)
+        return ~finite | (np.abs(qvel).max(axis=1) > MAX_SPEED) | (time < before)
+
+    def reset(self, ids: np.ndarray) -> None:
+        """Puts robots `ids` back in the home keyframe state (callers then move them)."""
+        self.state[ids] = self.home_state
+        self.sensordata[ids] = 0.0
+
+    def set_equality(self, name: str, active: bool, value: float = 0.0) -> None:
+        """Switches joint equality `name` on (holding its joint at `value`) or off, for all robots.
+
+        Rollout carries only the physics state per robot, so equality switches are model-wide:
+        every variant and every worker's data get them.
+        """
+        eq = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_EQUALITY, name)
+        if eq < 0:
+            raise KeyError(name)
+        for variant in self.variants:
+            variant.eq_active0[eq] = active
+            variant.eq_data[eq, :] = 0.0
+            variant.eq_data[eq, 0] = value
+        for data in self._datas:
+            data.eq_active[eq] = active
+
+    def close(self) -> None:
+        """Stops the worker threads."""
+        self._runner.close()
