@@ -107,7 +107,12 @@ def build_spec(
         _add_actuator(spec, robot, motor, config)
         # inactive until a malfunction switches it on (eq_active is part of the physics state)
         spec.add_equality(
-            name=f"{STUCK_PREFIX}{motor}", type=mujoco.mjtEq.mjEQ_JOINT, name1=motor, active=False
+            name=f"{STUCK_PREFIX}{motor}",
+            type=mujoco.mjtEq.mjEQ_JOINT,
+            name1=motor,
+            active=False,
+            solref=[2 * config.timestep, 1.0],
+            solimp=[0.95, 0.99, 0.001, 0.5, 2.0],
         )
     _add_sensors(spec, robot)
     return spec

@@ -238,7 +238,9 @@ class LocomotionEnv:
         joints = self.default_pose + self.rng.uniform(
             -noise, noise, size=(k, self.robot.num_motors)
         )
-        qpos[:, 7:][:, self.qpos_ids - 7] = np.clip(joints, self.lower, self.upper)
+        stuck = ~np.isnan(self.stuck)
+        joints[:, stuck] = self.stuck[stuck]  # a stuck motor starts where it is held
+        qpos[:, self.qpos_ids] = np.clip(joints, self.lower, self.upper)
         self.sim.state[ids, self.sim.slices["qpos"]] = qpos
         self.actions[ids] = 0.0
         self.last_actions[ids] = 0.0

@@ -114,7 +114,9 @@ class BatchedSim:
             diverged: [N] bool, robots whose state became non-finite, too fast, or was reset
             by MuJoCo's own instability check (its clock jumped back).
         """
-        before = self.state[:, self.slices["time"]][:, 0].copy()
+        expected = (
+            self.state[:, self.slices["time"]][:, 0] + self.substeps * self.model.opt.timestep
+        )
         self._control[:] = ctrl[:, None, :]
         self._runner.rollout(
             self._models,
@@ -131,7 +133,8 @@ class BatchedSim:
         time = self.state[:, self.slices["time"]][:, 0]
         qvel = self.state[:, self.slices["qvel"]]
         finite = np.isfinite(self.state).all(axis=1)
-        return ~finite | (np.abs(qvel).max(axis=1) > MAX_SPEED) | (time < before)
+        reset_by_mujoco = time < expected - 0.5 * self.model.opt.timestep
+        return ~finite | (np.abs(qvel).max(axis=1) > MAX_SPEED) | reset_by_mujoco
 
     def reset(self, ids: np.ndarray) -> None:
         """Puts robots `ids` back in the home keyframe state (callers then move them)."""

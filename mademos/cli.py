@@ -8,6 +8,7 @@ import sys
 import warnings
 from collections.abc import Sequence
 
+from mademos import envs
 from mademos.errors import MademosError
 from mademos.robot import Robot
 
@@ -40,6 +41,19 @@ def branches_command(args: argparse.Namespace) -> None:
         print(f"  {name:<{width}}  {len(joints):>2}  {', '.join(joints)}")
 
 
+def bench_command(args: argparse.Namespace) -> None:
+    """Prints raw physics vs env step throughput per env and batch size."""
+    from mademos import bench
+
+    for name in args.envs:
+        envs.registry.load_env_dict(name)  # fail on an unknown env before measuring anything
+    results = bench.run(args.envs, args.num_envs, args.threads, args.seconds)
+    if args.json:
+        print(json.dumps([r.as_dict() for r in results], indent=2))
+    else:
+        print(bench.format_table(results))
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="mademos", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
@@ -49,7 +63,26 @@ def build_parser() -> argparse.ArgumentParser:
     )
     branches.add_argument("--json", action="store_true", help="print JSON instead of a table")
     branches.set_defaults(run=branches_command)
+
+    from mademos.bench import DEFAULT_ENVS, DEFAULT_SIZES
+
+    bench = commands.add_parser("bench", help="measure raw physics vs env step throughput")
+    bench.add_argument("--envs", nargs="+", default=list(DEFAULT_ENVS), help="registered env names")
+    bench.add_argument("--num-envs", nargs="+", type=positive_int, default=list(DEFAULT_SIZES))
+    bench.add_argument("--threads", type=positive_int, default=2, help="physics worker threads")
+    bench.add_argument("--seconds", type=float, default=3.0, help="measuring time per figure")
+    bench.add_argument(
+        "--json", action="store_true", help="print JSON, one object per env and size"
+    )
+    bench.set_defaults(run=bench_command)
     return parser
+
+
+def positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text}")
+    return value
 
 
 def main(argv: Sequence[str] | None = None) -> int:

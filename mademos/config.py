@@ -7,6 +7,7 @@ from a nested dict and names the exact key that is unknown or has the wrong type
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import types
 import typing
@@ -121,7 +122,11 @@ def parse_assignment(text: str) -> tuple[str, Any]:
     key, sep, raw = text.partition("=")
     if not sep or not key:
         raise ConfigError(f"--set expects key=value, got '{text}'")
-    return key.strip(), yaml.safe_load(raw)
+    value = yaml.safe_load(raw)
+    if isinstance(value, str):
+        with contextlib.suppress(ValueError):  # YAML 1.1 reads 1e-3 (no dot) as a string
+            value = float(value)
+    return key.strip(), value
 
 
 def load_yaml(path: Any) -> dict[str, Any]:

@@ -1,0 +1,197 @@
+"""The batched locomotion env: layout, resets, divergence, malfunctions, standing, errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mademos import ConfigError
+from mademos.envs import make, registered
+
+DIMS = {"quadruped": 41, "humanoid": 53, "quadruped_arm": 50}
+
+
+@pytest.fixture(scope="module")
+def quadruped():
+    env = make("quadruped_flat", num_envs=4, seed=0)
+    yield env
+    env.close()
+
+
+def zeros(env):
+    return np.zeros((env.num_envs, env.robot.num_motors))
+
+
+def test_registered_envs():
+    assert registered() == sorted(
+        f"{robot}_{ground}" for robot in DIMS for ground in ("flat", "terrain")
+    )
+
+
+@pytest.mark.parametrize("robot", list(DIMS))
+def test_global_and_branch_observation_dims(robot):
+    env = make(f"{robot}_flat", num_envs=2, seed=0)
+    obs, _ = env.reset()
+    assert obs.shape == (2, DIMS[robot]) and obs.dtype == np.float32
+    for branch, joints in env.robot.branches.items():
+        assert len(env.layout.branch_index[branch]) == 5 + 3 * len(joints)
+    assert env.state().shape == (2, env.state_dim)
+    env.close()
+
+
+def test_branch_observation_picks_its_own_joints(quadruped):
+    obs, _ = quadruped.reset(seed=1)
+    layout, robot = quadruped.layout, quadruped.robot
+    index = layout.branch_index["RL_leg"]
+    motors = robot.motor_indices("RL_leg")
+    np.testing.assert_array_equal(index[:5], np.arange(5))  # gravity, clock
+    q, _ = quadruped._joints()
+    local = obs[:, index]
+    np.testing.assert_allclose(local[:, 5:8], (q - robot.default_pose)[:, motors], atol=1e-6)
+    np.testing.assert_allclose(local[:, 0:3], np.tile([0, 0, -1], (4, 1)), atol=1e-6)
+    np.testing.assert_allclose(local[:, 3:5], [[0.0, 1.0]] * 4, atol=1e-6)  # clock at t=0
+
+
+def test_commands_add_a_global_category():
+    env = make("quadruped_flat", num_envs=2, seed=0, commands={"random": True})
+    obs, _ = env.reset()
+    assert obs.shape == (2, 44)
+    assert len(env.layout.branch_index["FL_leg"]) == 5 + 9 + 3
+    np.testing.assert_allclose(obs[:, -3:], env.command)
+    env.close()
+
+
+def test_step_info_carries_terms_velocity_and_falls(quadruped):
+    quadruped.reset(seed=0)
+    _, reward, terminated, truncated, info = quadruped.step(zeros(quadruped))
+    assert reward.shape == terminated.shape == truncated.shape == (4,)
+    assert set(info["reward_terms"]) == set(quadruped.reward_names)
+    for values in info["reward_terms"].values():
+        assert values.shape == (4,)
+    np.testing.assert_allclose(info["target_velocity"], 0.6)
+    assert info["forward_velocity"].shape == (4,) and info["fell"].dtype == bool
+    assert info["diverged"] == 0
+
+
+def test_reset_by_index_leaves_others_alone(quadruped):
+    quadruped.reset(seed=0)
+    for _ in range(5):
+        quadruped.step(np.full((4, 12), 0.5))
+    before = quadruped.sim.state.copy()
+    quadruped.reset_robots(np.array([1]))
+    assert quadruped.episode_step[1] == 0 and quadruped.episode_step[0] == 5
+    np.testing.assert_array_equal(quadruped.sim.state[[0, 2, 3]], before[[0, 2, 3]])
+    assert quadruped.sim.view("qpos", np.array([1]))[0, 2] == pytest.approx(quadruped.home_height)
+
+
+def test_timeout_truncates_and_autoresets_with_final_obs():
+    env = make("quadruped_flat", num_envs=2, seed=0, episode_length_s=0.1)
+    env.reset(seed=0)
+    for _ in range(4):
+        _, _, terminated, truncated, info = env.step(zeros(env))
+        assert not truncated.any() and "final_obs" not in info
+    obs, _, terminated, truncated, info = env.step(zeros(env))
+    assert truncated.all() and not terminated.any()
+    assert info["final_obs"].shape == (2, 41) and list(info["done_ids"]) == [0, 1]
+    assert info["final_state"].shape == (2, env.state_dim)
+    assert (env.episode_step == 0).all()
+    np.testing.assert_allclose(obs[:, 3:5], [[0.0, 1.0]] * 2, atol=1e-6)  # new episode's clock
+    env.close()
+
+
+def test_fall_terminates():
+    env = make("quadruped_flat", num_envs=2, seed=0)
+    env.reset(seed=0)
+    qpos = env.sim.view("qpos")
+    qpos[0, 3:7] = [np.cos(0.8), np.sin(0.8), 0, 0]  # rolled 1.6 rad
+    env.sim.state[:, env.sim.slices["qpos"]] = qpos
+    _, _, terminated, _, info = env.step(zeros(env))
+    assert terminated.tolist() == [True, False] and info["fell"][0]
+    env.close()
+
+
+def test_diverging_robot_is_reset_and_counted():
+    env = make("quadruped_flat", num_envs=3, seed=0)
+    env.reset(seed=0)
+    qvel = env.sim.slices["qvel"]
+    env.sim.state[1, qvel] = np.nan
+    obs, _, terminated, truncated, info = env.step(zeros(env))
+    assert info["diverged"] == 1
+    assert truncated.tolist() == [False, True, False] and not terminated.any()
+    assert np.isfinite(env.sim.state).all() and np.isfinite(obs).all()
+    env.sim.state[2, qvel.start + 7] = 1e6  # far too fast
+    _, _, _, truncated, info = env.step(zeros(env))
+    assert info["diverged"] == 1 and truncated[2]
+    env.close()
+
+
+def test_motor_noise_perturbs_only_that_motor(quadruped):
+    quadruped.reset(seed=0)
+    quadruped.motor_noise("FR_thigh_joint", 0.5)
+    try:
+        obs, *_ = quadruped.step(zeros(quadruped))
+        q, qd = quadruped._joints()
+        layout, m = quadruped.layout, quadruped.robot.motors.index("FR_thigh_joint")
+        observed = obs[:, layout.slices["joint_pos"]] + quadruped.default_pose
+        error = np.abs(observed - q)
+        assert (error[:, m] > 1e-3).any()
+        assert np.delete(error, m, axis=1).max() < 1e-5
+        vel_error = np.abs(obs[:, layout.slices["joint_vel"]] / quadruped.config.dof_vel_scale - qd)
+        assert (vel_error[:, m] > 1e-3).any()
+    finally:
+        quadruped.clear_malfunctions()
+
+
+def test_motor_stuck_holds_the_joint_whatever_the_command():
+    env = make("quadruped_flat", num_envs=2, seed=0)
+    env.reset(seed=0)
+    env.motor_stuck("FL_calf_joint", -2.0)
+    m = env.robot.motors.index("FL_calf_joint")
+    actions = np.tile(env.action_high, (2, 1))
+    for _ in range(25):
+        env.step(actions)
+    q, _ = env._joints()
+    assert q[:, m] == pytest.approx(-2.0, abs=0.05)
+    assert q[0, m + 3] > env.default_pose[m + 3] + 0.2  # other knees follow the command
+    env.clear_malfunctions()
+    for _ in range(25):
+        env.step(actions)
+    assert env._joints()[0][0, m] > -1.3
+    env.close()
+
+
+@pytest.mark.parametrize("name", sorted(f"{r}_{g}" for r in DIMS for g in ("flat", "terrain")))
+def test_each_robot_stands_two_seconds_on_each_terrain(name):
+    env = make(name, num_envs=10, seed=0)
+    env.reset(seed=0)
+    for _ in range(round(2.0 / env.dt)):
+        _, _, terminated, truncated, _ = env.step(zeros(env))
+        assert not terminated.any() and not truncated.any()
+    upright = -env.state()[:, 2]  # gravity z in the base frame
+    assert (upright > 0.95).all()
+    env.close()
+
+
+@pytest.mark.parametrize(
+    ("actions", "message"),
+    [(np.zeros((4, 11)), "shape"), (np.full((4, 12), np.nan), "NaN")],
+)
+def test_bad_actions_get_a_clear_error(quadruped, actions, message):
+    with pytest.raises(ValueError, match=message):
+        quadruped.step(actions)
+
+
+def test_unknown_motor_in_malfunction(quadruped):
+    with pytest.raises(ValueError, match="unknown motor 'tail'"):
+        quadruped.motor_stuck("tail", 0.0)
+
+
+def test_bad_config_values_are_named():
+    with pytest.raises(ConfigError, match=r"sim\.substeps"):
+        make("quadruped_flat", num_envs=1, sim={"substeps": "four"})
+    with pytest.raises(ConfigError, match="unknown key 'gravity'"):
+        make("quadruped_flat", num_envs=1, gravity=3)
+    with pytest.raises(ConfigError, match="unknown env 'hexapod_flat'"):
+        make("hexapod_flat")
+    with pytest.raises(ConfigError, match="happiness"):
+        make("quadruped_flat", rewards={"scales": {"happiness": 1.0}})

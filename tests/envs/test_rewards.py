@@ -1,0 +1,105 @@
+"""Each reward term against a hand computation on a set state."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mademos.envs.config import RewardConfig
+from mademos.envs.rewards import Rewards, StepQuantities
+
+DT = 0.02
+
+
+def quantities(**kw) -> StepQuantities:
+    n, feet = 2, 2
+    base = dict(
+        lin_vel=np.array([[0.4, 0.1, 0.2]]),
+        ang_vel=np.array([[0.3, -0.4, 0.5]]),
+        gravity=np.array([[0.1, 0.2, -0.97]]),
+        q=np.array([[0.5, -1.2]]),
+        qd=np.array([[1.0, 2.0]]),
+        torques=np.array([[3.0, -4.0]]),
+        actions=np.array([[0.5, 0.5]]),
+        last_actions=np.array([[0.0, 1.0]]),
+        contacts=np.array([[True, False]]),
+        body_contacts=np.array([2]),
+        command=np.array([[0.6, 0.0, 0.0]]),
+        q_ref=np.array([[0.4, -1.0]]),
+        stance_ref=np.array([[True, True]]),
+    )
+    base.update(kw)
+    assert base["q"].shape == (1, n) and base["contacts"].shape == (1, feet)
+    return StepQuantities(**base)
+
+
+def single(term: str, **config) -> float:
+    rewards = Rewards(
+        RewardConfig(scales={term: 1.0}, only_positive=False, **config),
+        lower=np.array([-1.0, -2.0]),
+        upper=np.array([1.0, 0.0]),
+        dt=DT,
+    )
+    total, terms = rewards.compute(quantities())
+    assert list(terms) == [term]
+    assert total[0] == pytest.approx(terms[term][0])
+    return terms[term][0] / DT
+
+
+@pytest.mark.parametrize(
+    ("term", "expected"),
+    [
+        ("tracking_lin_vel", np.exp(-((0.6 - 0.4) ** 2 + 0.1**2) / 0.25)),
+        ("tracking_ang_vel", np.exp(-(0.5**2) / 0.25)),
+        ("lin_vel_z", 0.04),
+        ("ang_vel_xy", 0.09 + 0.16),
+        ("orientation", 0.01 + 0.04),
+        ("torques", 9.0 + 16.0),
+        ("action_rate", 0.25 + 0.25),
+        # soft limits at 90% of the range: [-0.9, 0.9] and [-1.9, -0.1]
+        ("dof_pos_limits", 0.0 + 0.0),
+        ("collision", 2.0),
+        ("gait_pose", np.exp(-((0.1**2 + 0.2**2) / 2) / 0.05)),
+        ("gait_contact", 0.5),
+    ],
+)
+def test_term_matches_hand_computation(term, expected):
+    assert single(term) == pytest.approx(expected)
+
+
+def test_joint_limit_term_counts_the_excess_past_the_soft_limit():
+    rewards = Rewards(
+        RewardConfig(scales={"dof_pos_limits": 1.0}, only_positive=False),
+        np.array([-1.0, -2.0]),
+        np.array([1.0, 0.0]),
+        DT,
+    )
+    _, terms = rewards.compute(quantities(q=np.array([[0.95, -1.95]])))
+    assert terms["dof_pos_limits"][0] / DT == pytest.approx(0.05 + 0.05)
+
+
+def test_weights_scale_by_dt_and_sum():
+    rewards = Rewards(
+        RewardConfig(
+            scales={"lin_vel_z": -2.0, "collision": -1.0, "torques": 0.0}, only_positive=False
+        ),
+        np.zeros(2) - 1,
+        np.zeros(2) + 1,
+        DT,
+    )
+    assert rewards.names == ["lin_vel_z", "collision"]  # zero-weight terms are not computed
+    total, _ = rewards.compute(quantities())
+    assert total[0] == pytest.approx(DT * (-2.0 * 0.04 - 1.0 * 2.0))
+
+
+def test_only_positive_clips_the_sum():
+    rewards = Rewards(
+        RewardConfig(scales={"collision": -1.0}), np.zeros(2) - 1, np.zeros(2) + 1, DT
+    )
+    total, terms = rewards.compute(quantities())
+    assert total[0] == 0.0 and terms["collision"][0] < 0
+
+
+def test_unknown_term_is_refused():
+    with pytest.raises(ValueError, match="unknown reward terms"):
+        Rewards(RewardConfig(scales={"happiness": 1.0}), np.zeros(2), np.zeros(2), DT)

@@ -1,0 +1,92 @@
+"""Terrain generation: tile types, difficulty, heights, and MuJoCo agreeing with height_at."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from mademos.envs.terrain import Terrain, TerrainConfig
+
+
+def small(**kw) -> Terrain:
+    return Terrain(TerrainConfig(levels=3, tile_size=4.0, platform=1.0, **kw))
+
+
+def tile_heights(terrain: Terrain, level: int, col: int) -> np.ndarray:
+    c = terrain.cells
+    return terrain.heights[level * c : (level + 1) * c, col * c : (col + 1) * c]
+
+
+def test_grid_shape_and_origins():
+    terrain = small()
+    assert terrain.heights.shape == (3 * 80 + 1, 5 * 80 + 1)
+    assert terrain.size == pytest.approx((20.0, 12.0))
+    np.testing.assert_allclose(terrain.origins[1, 2, :2], [10.0, 6.0])
+    np.testing.assert_allclose(terrain.origins[..., 2], 0.0)  # platforms sit at height 0
+
+
+def test_level_zero_is_nearly_flat_and_difficulty_grows():
+    terrain = small()
+    for col, kind in enumerate(terrain.config.types):
+        spans = [np.ptp(tile_heights(terrain, level, col)) for level in range(3)]
+        assert spans[0] <= spans[1] <= spans[2], kind
+        assert spans[2] > spans[0]
+
+
+def test_slopes_rise_or_fall_at_the_configured_gradient():
+    terrain = small(types=["slope_up", "slope_down"])
+    up, down = tile_heights(terrain, 2, 0), tile_heights(terrain, 2, 1)
+    # from the platform edge (0.5 m) to the tile edge (2 m): 1.5 m at gradient 0.4
+    assert up.max() == pytest.approx(0.4 * (1.5 - 0.025), abs=1e-9)
+    assert down.min() == pytest.approx(-0.4 * (1.5 - 0.025), abs=1e-9)
+    assert up.min() == 0.0 and down.max() == 0.0
+
+
+def test_stairs_are_steps_of_the_configured_height():
+    terrain = small(types=["stairs_up", "stairs_down"])
+    up = tile_heights(terrain, 2, 0)
+    levels = np.unique(np.round(up, 6))
+    np.testing.assert_allclose(np.diff(levels), 0.15)
+    assert tile_heights(terrain, 2, 1).max() == 0.0
+
+
+def test_rough_ground_is_bounded_random_up_down():
+    terrain = small(types=["rough"])
+    rough = tile_heights(terrain, 2, 0)
+    assert rough.min() < -0.03 and rough.max() > 0.03
+    assert np.abs(rough).max() <= 0.06
+    assert np.all(rough[38:42, 38:42] == 0.0)  # the start platform stays flat
+
+
+def test_height_at_interpolates_between_grid_points():
+    terrain = small(types=["slope_up"])
+    h = terrain.config.horizontal_scale
+    x, y = 3.0, 2.0
+    j, i = round(x / h), round(y / h)
+    assert terrain.height_at(np.array([x, y])) == pytest.approx(terrain.heights[i, j])
+    mid = terrain.height_at(np.array([x + h / 2, y]))
+    assert mid == pytest.approx((terrain.heights[i, j] + terrain.heights[i, j + 1]) / 2)
+
+
+def test_mujoco_heightfield_matches_height_at():
+    terrain = small(types=["slope_up", "stairs_up"])
+    spec = mujoco.MjSpec()
+    terrain.add_to_spec(spec, 1.0)
+    body = spec.worldbody.add_body(pos=[0, 0, 2])
+    body.add_freejoint()
+    body.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.05, 0, 0])
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    for xy in [(3.3, 1.7), (6.8, 9.1), (1.0, 10.5)]:
+        mujoco.mj_resetData(model, data)
+        data.qpos[:3] = [*xy, 1.0]
+        for _ in range(1000):
+            mujoco.mj_step(model, data)
+        rest = data.qpos[2] - 0.05
+        assert rest == pytest.approx(float(terrain.height_at(data.qpos[:2])), abs=0.01)
+
+
+def test_unknown_tile_type_is_refused():
+    with pytest.raises(ValueError, match="unknown tile types"):
+        TerrainConfig(types=["lava"])
