@@ -12,6 +12,7 @@ from mademos.envs.locomotion import LocomotionEnv
 from mademos.errors import ConfigError
 
 CUSTOM = "terrain"  # make("terrain", urdf=PATH): any URDF on the default terrain env
+BASE_OF_CUSTOM = "_terrain"
 
 
 def env_config_dir() -> Path:
@@ -19,7 +20,8 @@ def env_config_dir() -> Path:
 
 
 def registered() -> list[str]:
-    """Names of the registered envs (`quadruped_flat`, `humanoid_terrain`, ...)."""
+    """Names of the registered envs (`quadruped_flat`, `humanoid_terrain`, ...); `terrain`
+    (any URDF, given as `urdf=`) is always available too."""
     return sorted(p.stem for p in env_config_dir().glob("*.yaml") if not p.stem.startswith("_"))
 
 
@@ -27,11 +29,13 @@ def load_env_dict(name_or_path: str | Path) -> dict[str, Any]:
     """The raw config dict of a registered env or an env YAML file, `extends:` resolved."""
     path = Path(name_or_path)
     if path.suffix not in (".yaml", ".yml"):
-        if str(name_or_path) not in registered():
+        if str(name_or_path) not in [*registered(), BASE_OF_CUSTOM]:
             raise ConfigError(
                 f"unknown env '{name_or_path}'; registered: {', '.join(registered())}"
             )
         path = env_config_dir() / f"{name_or_path}.yaml"
+    if not path.is_file():
+        raise ConfigError(f"env config file {path} does not exist")
     data = load_yaml(path)
     parent = data.pop("extends", None)
     if parent is not None:
@@ -44,7 +48,7 @@ def env_config(name: str, overrides: dict[str, Any] | None = None) -> EnvConfig:
     """The typed config of env `name` with nested `overrides` merged in."""
     overrides = dict(overrides or {})
     urdf = overrides.pop("urdf", None)
-    data = load_env_dict("_terrain" if name == CUSTOM else name)
+    data = load_env_dict(BASE_OF_CUSTOM if name == CUSTOM else name)
     if urdf is not None:
         data["robot"] = str(urdf)
     return build(EnvConfig, merge(data, overrides), where=f"env '{name}'")

@@ -195,3 +195,51 @@ def test_bad_config_values_are_named():
         make("hexapod_flat")
     with pytest.raises(ConfigError, match="happiness"):
         make("quadruped_flat", rewards={"scales": {"happiness": 1.0}})
+
+
+def test_domain_randomization_variants_and_pushes():
+    env = make(
+        "quadruped_flat",
+        num_envs=32,
+        seed=0,
+        domain_rand={
+            "variants": 4,
+            "friction_range": [0.4, 1.2],
+            "added_mass_range": [0.5, 1.0],
+            "push_interval_s": 0.04,
+            "push_velocity": 0.5,
+        },
+    )
+    env.reset(seed=0)
+    assert len(set(env.sim.variant.tolist())) > 1
+    frictions = {round(float(v.geom_friction[0, 0]), 6) for v in env.sim.variants}
+    assert len(frictions) == 4 and all(0.4 <= f <= 1.2 for f in frictions)
+    base = env.model.body_mass[1]
+    for variant in env.sim.variants:
+        assert base + 0.5 <= variant.body_mass[1] <= base + 1.0
+    env.step(zeros(env))
+    before = env.sim.view("qvel")[:, :2].copy()
+    env.step(zeros(env))  # step 2: every robot is pushed (interval of 2 control steps)
+    assert np.abs(env.sim.view("qvel")[:, :2] - before).max() > 0.1
+    env.close()
+
+
+def test_any_urdf_on_the_terrain_env(write_urdf):
+    sphere = '<collision><geometry><sphere radius="0.05"/></geometry></collision>'
+    inertial = (
+        '<inertial><mass value="1"/>'
+        '<inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>'
+    )
+    path = write_urdf(
+        [
+            ("left_hip", "revolute", "base", "left_leg"),
+            ("right_hip", "revolute", "base", "right_leg"),
+        ],
+        link_xml={"base": inertial + sphere},
+    )
+    env = make("terrain", num_envs=3, seed=0, urdf=path, terrain={"levels": 2, "tile_size": 4.0})
+    obs, _ = env.reset(seed=0)
+    assert env.robot.branches == {"left_leg": ("left_hip",), "right_leg": ("right_hip",)}
+    assert obs.shape == (3, 5 + 3 * 2)
+    env.step(zeros(env))
+    env.close()
