@@ -20,11 +20,17 @@ class Curriculum:
     def __init__(
         self, terrain: Terrain, num_envs: int, rng: np.random.Generator, init_level_max: int
     ):
-        self.terrain, self.rng = terrain, rng
+        self.terrain = terrain
         rows, cols = terrain.origins.shape[:2]
         self.max_level = rows - 1
-        self.levels = rng.integers(0, min(init_level_max, self.max_level) + 1, size=num_envs)
+        self.init_level_max = min(init_level_max, self.max_level)
         self.types = np.arange(num_envs) % cols
+        self.reseed(rng)
+
+    def reseed(self, rng: np.random.Generator) -> None:
+        """Starts over: a new random generator and fresh initial levels."""
+        self.rng = rng
+        self.levels = rng.integers(0, self.init_level_max + 1, size=len(self.types))
 
     def origins(self, ids: np.ndarray) -> np.ndarray:
         """[K, 3] start positions of robots `ids` on their current tiles."""

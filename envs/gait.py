@@ -9,6 +9,7 @@ import numpy as np
 from mademos.envs.config import GaitConfig, JointGait
 
 NO_SWING = JointGait()
+_SIN_COS = np.array([0.0, np.pi / 2])  # sin(x + pi/2) = cos(x): both in one ufunc call
 
 
 class ReferenceGait:
@@ -47,8 +48,7 @@ class ReferenceGait:
     @staticmethod
     def clock_observation(phase: np.ndarray) -> np.ndarray:
         """[N, 2] (sin, cos) of the phase angle: the paper's clock inputs."""
-        angle = 2 * np.pi * phase
-        return np.stack([np.sin(angle), np.cos(angle)], axis=1)
+        return np.sin(2 * np.pi * phase[:, None] + _SIN_COS)
 
     def joint_targets(self, phase: np.ndarray) -> np.ndarray:
         """Reference joint angles [N, n]."""

@@ -68,15 +68,13 @@ class LocomotionEnv:
         ground = self.terrain.add_to_spec if self.terrain is not None else add_plane
         self.model = build_model(self.robot, builder, ground)
         self._setup_model_views()
-        dr = config.domain_rand
-        variants = (
-            BatchedSim.make_variants(
-                self.model, dr.variants, self.rng, dr.friction_range, dr.added_mass_range
-            )
-            if dr.variants > 0
-            else None
+        self.sim = BatchedSim(
+            self.model,
+            num_envs,
+            self.substeps,
+            config.sim.nthread,
+            num_variants=1 + config.domain_rand.variants,
         )
-        self.sim = BatchedSim(self.model, num_envs, self.substeps, config.sim.nthread, variants)
         self.layout = ObservationLayout(
             self.robot.motors, self.robot.branches, config.commands.random
         )
@@ -102,8 +100,10 @@ class LocomotionEnv:
         self.command = np.zeros((num_envs, 3))
         self.origins = np.zeros((num_envs, 3))
         self.obs_noise = np.zeros(n)  # motor_noise sigma per motor
-        self.stuck = np.full(n, np.nan)  # motor_stuck angle per motor (nan: free)
+        self.stuck_motors = np.zeros(n, dtype=bool)  # motor_stuck: which motors are held
+        self.stuck_angle = np.zeros(n)  # ... and at which angle
         self.obs = np.zeros((num_envs, self.layout.global_dim), dtype=np.float32)
+        self._randomized = False  # variants are drawn at the first reset (or a seeded one)
 
     # -- set-up ------------------------------------------------------------------------------
 
@@ -157,7 +157,11 @@ class LocomotionEnv:
         if seed is not None:
             self.rng = np.random.default_rng(seed)
             if self.curriculum is not None:
-                self.curriculum.rng = self.rng
+                self.curriculum.reseed(self.rng)
+        if seed is not None or not self._randomized:
+            dr = self.config.domain_rand
+            self.sim.randomize_variants(self.rng, dr.friction_range, dr.added_mass_range)
+            self._randomized = True
         self.reset_robots(np.arange(self.num_envs))
         self.obs = self._observe()
         return self.obs.copy(), {}
@@ -169,12 +173,12 @@ class LocomotionEnv:
         truncated [N], info)."""
         actions = self._checked_actions(actions)
         self.last_actions[:] = self.actions
-        self.actions[:] = np.clip(actions, self.action_low, self.action_high)
+        np.minimum(np.maximum(actions, self.action_low), self.action_high, out=self.actions)
         targets = self.default_pose + self.config.control.action_scale * self.actions
-        stuck = ~np.isnan(self.stuck)
-        targets[:, stuck] = self.stuck[stuck]
+        if self.stuck_motors.any():
+            targets[:, self.stuck_motors] = self.stuck_angle[self.stuck_motors]
         diverged = self.sim.step(targets)
-        if diverged.any():
+        if np.count_nonzero(diverged):
             self.reset_robots(np.flatnonzero(diverged))
         self.episode_step += 1
         self._maybe_push()
@@ -189,11 +193,11 @@ class LocomotionEnv:
             "forward_velocity": quantities.lin_vel[:, 0],
             "target_velocity": quantities.command[:, 0].copy(),
             "fell": fell,
-            "diverged": int(diverged.sum()),
+            "diverged": int(np.count_nonzero(diverged)),
             "episode_length": self.episode_step.copy(),
         }
         obs = self._observe(quantities)
-        if done.any():
+        if np.count_nonzero(done):
             ids = np.flatnonzero(done)
             info["final_obs"] = obs[ids].copy()
             info["final_state"] = self.state()[ids]
@@ -222,7 +226,7 @@ class LocomotionEnv:
             return
         self.sim.reset(ids)
         k = len(ids)
-        if self.sim.variants and len(self.sim.variants) > 1:
+        if len(self.sim.variants) > 1:
             self.sim.assign_variants(ids, self.rng.integers(len(self.sim.variants), size=k))
         origins = np.zeros((k, 3))
         if self.curriculum is not None:
@@ -238,8 +242,7 @@ class LocomotionEnv:
         joints = self.default_pose + self.rng.uniform(
             -noise, noise, size=(k, self.robot.num_motors)
         )
-        stuck = ~np.isnan(self.stuck)
-        joints[:, stuck] = self.stuck[stuck]  # a stuck motor starts where it is held
+        joints[:, self.stuck_motors] = self.stuck_angle[self.stuck_motors]  # starts held
         qpos[:, self.qpos_ids] = np.clip(joints, self.lower, self.upper)
         self.sim.state[ids, self.sim.slices["qpos"]] = qpos
         self.actions[ids] = 0.0
@@ -278,7 +281,7 @@ class LocomotionEnv:
         in the base frame)."""
         qpos, qvel = self.sim.view("qpos"), self.sim.view("qvel")
         rotation = quat_to_matrix(qpos[:, 3:7])
-        lin_vel = np.einsum("nji,nj->ni", rotation, qvel[:, 0:3])  # free joint: world linear
+        lin_vel = np.matmul(qvel[:, None, 0:3], rotation)[:, 0]  # free joint: world linear
         return qpos[:, :3], rotation, lin_vel, qvel[:, 3:6]  # free joint: local angular
 
     def _joints(self) -> tuple[np.ndarray, np.ndarray]:
@@ -287,7 +290,9 @@ class LocomotionEnv:
     def _quantities(self, targets: np.ndarray) -> StepQuantities:
         _, rotation, lin_vel, ang_vel = self._base()
         q, qd = self._joints()
-        torques = np.clip(self.kp * (targets - q) - self.kd * qd, -self.effort, self.effort)
+        torques = np.minimum(
+            np.maximum(self.kp * (targets - q) - self.kd * qd, -self.effort), self.effort
+        )
         sensors = self.sim.sensordata
         phase = self.gait.clock(self.episode_step * self.dt)
         return StepQuantities(
@@ -300,17 +305,18 @@ class LocomotionEnv:
             actions=self.actions,
             last_actions=self.last_actions,
             contacts=sensors[:, self.foot_sensors] > 0,
-            body_contacts=(sensors[:, self.penalized_sensors] > 0).sum(axis=1),
+            body_contacts=np.count_nonzero(sensors[:, self.penalized_sensors] > 0, axis=1),
             command=self.command,
             q_ref=self.gait.joint_targets(phase),
             stance_ref=self.gait.stance(phase),
+            phase=phase,
         )
 
     def _fallen(self, s: StepQuantities) -> np.ndarray:
         term = self.config.termination
         tilted = s.gravity[:, 2] > -np.cos(term.max_tilt)
         low = self.base_height() < term.min_height
-        touched = (self.sim.sensordata[:, self.terminal_sensors] > 0).any(axis=1)
+        touched = np.count_nonzero(self.sim.sensordata[:, self.terminal_sensors] > 0, axis=1) > 0
         return tilted | low | touched
 
     def base_height(self) -> np.ndarray:
@@ -327,15 +333,16 @@ class LocomotionEnv:
         if s is None:
             _, rotation, _, _ = self._base()
             gravity = -rotation[:, 2, :]
+            phase = self.gait.clock(self.episode_step * self.dt)
+            q, qd = self._joints()
         else:
-            gravity = s.gravity
-        q, qd = self._joints()
+            gravity, phase, q, qd = s.gravity, s.phase, s.q, s.qd
         if self.obs_noise.any():
             q = q + self.rng.normal(size=q.shape) * self.obs_noise
             qd = qd + self.rng.normal(size=qd.shape) * self.obs_noise
         groups = {
             "gravity": gravity,
-            "clock": ReferenceGait.clock_observation(self.gait.clock(self.episode_step * self.dt)),
+            "clock": ReferenceGait.clock_observation(phase),
             "joint_pos": q - self.default_pose,
             "joint_vel": qd * self.config.dof_vel_scale,
             "last_action": self.actions,
@@ -399,31 +406,53 @@ class LocomotionEnv:
     def motor_stuck(self, motor: str, angle: float) -> None:
         """Holds that joint at `angle` whatever the policy commands (for every robot)."""
         index = self._motor(motor)
-        self.stuck[index] = angle
+        self.stuck_angle[index] = angle
+        self.stuck_motors[index] = True
         self.sim.set_equality(f"{STUCK_PREFIX}{motor}", True, angle)
 
     def clear_malfunctions(self) -> None:
         """Removes all motor noise and frees all stuck motors."""
         self.obs_noise[:] = 0.0
-        for index in np.flatnonzero(~np.isnan(self.stuck)):
+        for index in np.flatnonzero(self.stuck_motors):
             self.sim.set_equality(f"{STUCK_PREFIX}{self.robot.motors[index]}", False)
-        self.stuck[:] = np.nan
+        self.stuck_motors[:] = False
+
+
+def _quat_to_matrix_operator() -> np.ndarray:
+    """A [16, 9] matrix taking the outer product q q^T (flattened) to 2 x the non-identity
+    part of the rotation matrix of q = (w, x, y, z): R = I + reshape(vec(q q^T) @ A)."""
+    w, x, y, z = range(4)
+
+    def pair(a: int, b: int) -> int:
+        return 4 * a + b
+
+    terms = {  # R[i][j] - I[i][j] as signed sums of 2 q_a q_b
+        (0, 0): [(-1, y, y), (-1, z, z)],
+        (0, 1): [(1, x, y), (-1, w, z)],
+        (0, 2): [(1, x, z), (1, w, y)],
+        (1, 0): [(1, x, y), (1, w, z)],
+        (1, 1): [(-1, x, x), (-1, z, z)],
+        (1, 2): [(1, y, z), (-1, w, x)],
+        (2, 0): [(1, x, z), (-1, w, y)],
+        (2, 1): [(1, y, z), (1, w, x)],
+        (2, 2): [(-1, x, x), (-1, y, y)],
+    }
+    operator = np.zeros((16, 9))
+    for (i, j), products in terms.items():
+        for sign, a, b in products:
+            operator[pair(a, b), 3 * i + j] += 2.0 * sign
+    return operator
+
+
+_QUAT_TO_MATRIX = _quat_to_matrix_operator()
+_IDENTITY = np.eye(3).reshape(9)
 
 
 def quat_to_matrix(quat: np.ndarray) -> np.ndarray:
-    """Rotation matrices [N, 3, 3] of unit quaternions (w, x, y, z) [N, 4]."""
-    w, x, y, z = (quat / np.linalg.norm(quat, axis=1, keepdims=True)).T
-    return np.stack(
-        [
-            1 - 2 * (y * y + z * z),
-            2 * (x * y - w * z),
-            2 * (x * z + w * y),
-            2 * (x * y + w * z),
-            1 - 2 * (x * x + z * z),
-            2 * (y * z - w * x),
-            2 * (x * z - w * y),
-            2 * (y * z + w * x),
-            1 - 2 * (x * x + y * y),
-        ],
-        axis=1,
-    ).reshape(-1, 3, 3)
+    """Rotation matrices [N, 3, 3] of unit quaternions (w, x, y, z) [N, 4].
+
+    One outer product and one matrix product for the whole batch, so that small batches (the
+    single-robot PettingZoo env) pay few NumPy calls.
+    """
+    outer = (quat[:, :, None] * quat[:, None, :]).reshape(-1, 16)
+    return (outer @ _QUAT_TO_MATRIX + _IDENTITY).reshape(-1, 3, 3)

@@ -29,6 +29,7 @@ class StepQuantities:
         command: [N, 3] target (vx, vy, yaw rate) in the base frame.
         q_ref: [N, n] reference gait joint positions.
         stance_ref: [N, F] reference gait: foot should be on the ground.
+        phase: [N] gait clock phase in [0, 1).
     """
 
     lin_vel: np.ndarray
@@ -44,6 +45,12 @@ class StepQuantities:
     command: np.ndarray
     q_ref: np.ndarray
     stance_ref: np.ndarray
+    phase: np.ndarray
+
+
+def _row_sum(x: np.ndarray) -> np.ndarray:
+    """Sum over the last axis [N, k] -> [N] (the bare ufunc: fewer Python layers per call)."""
+    return np.add.reduce(x, axis=1)
 
 
 class Rewards:
@@ -71,6 +78,8 @@ class Rewards:
         middle = np.where(np.isfinite(lower + upper), (lower + upper) / 2, 0.0)
         half = np.where(np.isfinite(upper - lower), (upper - lower) / 2 * config.soft_limit, np.inf)
         self.soft_lower, self.soft_upper = middle - half, middle + half
+        self._tracking = -1.0 / config.tracking_sigma
+        self._pose = -1.0 / (config.pose_sigma * len(lower))  # the kernel of the mean error
 
     @property
     def names(self) -> list[str]:
@@ -78,48 +87,52 @@ class Rewards:
 
     def compute(self, s: StepQuantities) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         """Returns (reward [N], {term: weighted value [N]})."""
-        values = {name: weight * term(s) for name, term, weight in self.terms}
-        total = np.sum(list(values.values()), axis=0) if values else np.zeros(len(s.q))
+        values = {}
+        total = np.zeros(len(s.q))
+        for name, term, weight in self.terms:
+            values[name] = weight * term(s)
+            total += values[name]
         if self.config.only_positive:
-            total = np.maximum(total, 0.0)
+            np.maximum(total, 0.0, out=total)
         return total, values
 
     def _reward_tracking_lin_vel(self, s: StepQuantities) -> np.ndarray:
-        error = np.sum((s.command[:, :2] - s.lin_vel[:, :2]) ** 2, axis=1)
-        return np.exp(-error / self.config.tracking_sigma)
+        error = s.command[:, :2] - s.lin_vel[:, :2]
+        return np.exp(_row_sum(error * error) * self._tracking)
 
     def _reward_tracking_ang_vel(self, s: StepQuantities) -> np.ndarray:
-        error = (s.command[:, 2] - s.ang_vel[:, 2]) ** 2
-        return np.exp(-error / self.config.tracking_sigma)
+        error = s.command[:, 2] - s.ang_vel[:, 2]
+        return np.exp(error * error * self._tracking)
 
     def _reward_lin_vel_z(self, s: StepQuantities) -> np.ndarray:
         return s.lin_vel[:, 2] ** 2
 
     def _reward_ang_vel_xy(self, s: StepQuantities) -> np.ndarray:
-        return np.sum(s.ang_vel[:, :2] ** 2, axis=1)
+        return _row_sum(s.ang_vel[:, :2] * s.ang_vel[:, :2])
 
     def _reward_orientation(self, s: StepQuantities) -> np.ndarray:
-        return np.sum(s.gravity[:, :2] ** 2, axis=1)
+        return _row_sum(s.gravity[:, :2] * s.gravity[:, :2])
 
     def _reward_torques(self, s: StepQuantities) -> np.ndarray:
-        return np.sum(s.torques**2, axis=1)
+        return _row_sum(s.torques * s.torques)
 
     def _reward_action_rate(self, s: StepQuantities) -> np.ndarray:
-        return np.sum((s.actions - s.last_actions) ** 2, axis=1)
+        change = s.actions - s.last_actions
+        return _row_sum(change * change)
 
     def _reward_dof_pos_limits(self, s: StepQuantities) -> np.ndarray:
-        below = np.clip(self.soft_lower - s.q, 0.0, None)
-        above = np.clip(s.q - self.soft_upper, 0.0, None)
-        return np.sum(below + above, axis=1)
+        below = np.maximum(self.soft_lower - s.q, 0.0)
+        above = np.maximum(s.q - self.soft_upper, 0.0)
+        return _row_sum(below + above)
 
     def _reward_collision(self, s: StepQuantities) -> np.ndarray:
         return s.body_contacts.astype(np.float64)
 
     def _reward_gait_pose(self, s: StepQuantities) -> np.ndarray:
-        error = np.mean((s.q - s.q_ref) ** 2, axis=1)
-        return np.exp(-error / self.config.pose_sigma)
+        error = s.q - s.q_ref
+        return np.exp(_row_sum(error * error) * self._pose)
 
     def _reward_gait_contact(self, s: StepQuantities) -> np.ndarray:
         if s.contacts.shape[1] == 0:
             return np.zeros(len(s.q))
-        return np.mean(s.contacts == s.stance_ref, axis=1)
+        return _row_sum(s.contacts == s.stance_ref) * (1.0 / s.contacts.shape[1])

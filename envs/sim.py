@@ -8,7 +8,6 @@ model fields (friction, added mass) uses a few model variants that robots are as
 from __future__ import annotations
 
 import copy
-from collections.abc import Sequence
 
 import mujoco
 import numpy as np
@@ -42,7 +41,7 @@ class BatchedSim:
 
     Attributes:
         model: the compiled model (variant 0); its sizes hold for every variant.
-        variants: the model variants ([V] models that differ only in randomized fields).
+        variants: [V] models that differ only in randomized fields; variants[0] is `model`.
         variant: [N] index into `variants` per robot.
         state: [N, nstate] the full physics states (time, qpos, qvel, act, ...).
         sensordata: [N, nsensordata] the sensors after the last step.
@@ -55,10 +54,10 @@ class BatchedSim:
         num_envs: int,
         substeps: int,
         nthread: int,
-        variants: Sequence[mujoco.MjModel] | None = None,
+        num_variants: int = 1,
     ):
         self.model = model
-        self.variants = list(variants) if variants else [model]
+        self.variants = [model] + [copy.deepcopy(model) for _ in range(num_variants - 1)]
         self.num_envs, self.substeps = num_envs, substeps
         self.slices = state_slices(model)
         self.nstate = mujoco.mj_stateSize(model, FULL)
@@ -76,26 +75,27 @@ class BatchedSim:
         self._out_sensors = np.empty((num_envs, substeps, model.nsensordata))
         self._models = [self.variants[0]] * num_envs
         self._control = np.empty((num_envs, substeps, model.nu))
+        self._time = self.slices["time"].start
+        self._advance = (substeps - 0.5) * model.opt.timestep
 
-    @staticmethod
-    def make_variants(
-        model: mujoco.MjModel,
-        count: int,
+    def randomize_variants(
+        self,
         rng: np.random.Generator,
         friction: tuple[float, float] | None,
         added_mass: tuple[float, float] | None,
         body: int = 1,
-    ) -> list[mujoco.MjModel]:
-        """`count` copies of `model` with friction scaled and mass added to `body` at random."""
-        variants = []
-        for _ in range(count):
-            variant = copy.deepcopy(model)
+    ) -> None:
+        """Re-draws every variant but the first: friction and mass added to `body` at random.
+
+        Variant 0 stays the nominal model; variants are edited in place (no recompile).
+        """
+        for variant in self.variants[1:]:
+            variant.geom_friction[:, 0] = self.model.geom_friction[:, 0]
+            variant.body_mass[body] = self.model.body_mass[body]
             if friction is not None:
                 variant.geom_friction[:, 0] = rng.uniform(*friction)
             if added_mass is not None:
                 variant.body_mass[body] += rng.uniform(*added_mass)
-            variants.append(variant)
-        return variants
 
     def assign_variants(self, ids: np.ndarray, variants: np.ndarray) -> None:
         """Puts robots `ids` [K] on model variants `variants` [K]."""
@@ -114,9 +114,8 @@ class BatchedSim:
             diverged: [N] bool, robots whose state became non-finite, too fast, or was reset
             by MuJoCo's own instability check (its clock jumped back).
         """
-        expected = (
-            self.state[:, self.slices["time"]][:, 0] + self.substeps * self.model.opt.timestep
-        )
+        # the clock a robot should reach, less half a step of slack
+        expected = self.state[:, self._time] + self._advance
         self._control[:] = ctrl[:, None, :]
         self._runner.rollout(
             self._models,
@@ -130,11 +129,11 @@ class BatchedSim:
         )
         self.state[:] = self._out_state[:, -1]
         self.sensordata[:] = self._out_sensors[:, -1]
-        time = self.state[:, self.slices["time"]][:, 0]
-        qvel = self.state[:, self.slices["qvel"]]
-        finite = np.isfinite(self.state).all(axis=1)
-        reset_by_mujoco = time < expected - 0.5 * self.model.opt.timestep
-        return ~finite | (np.abs(qvel).max(axis=1) > MAX_SPEED) | reset_by_mujoco
+        # MuJoCo resets a robot whose qpos/qvel/qacc went bad (its clock then jumps back);
+        # a NaN speed compares False, so it counts as too fast
+        reset_by_mujoco = self.state[:, self._time] < expected
+        too_fast = ~(np.abs(self.state[:, self.slices["qvel"]]).max(axis=1) <= MAX_SPEED)
+        return too_fast | reset_by_mujoco
 
     def reset(self, ids: np.ndarray) -> None:
         """Puts robots `ids` back in the home keyframe state (callers then move them)."""

@@ -69,6 +69,30 @@ def bench_env(
     )
 
 
+def bench_parallel_env(name: str, seconds: float = 3.0, seed: int = 0) -> float:
+    """Steps per second of the single-robot PettingZoo env, random actions (pre-sampled, so
+    sampling is not timed), resetting when the episode ends."""
+    from mademos.envs import parallel_env
+
+    env = parallel_env(name, seed=seed)
+    try:
+        env.reset(seed=seed)
+        rng = np.random.default_rng(seed)
+        actions = [
+            {a: rng.normal(0.0, 0.3, env.action_space(a).shape) for a in env.possible_agents}
+            for _ in range(50)
+        ]
+        count, start = 0, time.perf_counter()
+        while (elapsed := time.perf_counter() - start) < seconds or count < 3:
+            env.step(actions[count % len(actions)])
+            count += 1
+            if not env.agents:
+                env.reset()
+    finally:
+        env.close()
+    return count / elapsed
+
+
 def run(
     envs: Sequence[str] = DEFAULT_ENVS,
     sizes: Sequence[int] = DEFAULT_SIZES,

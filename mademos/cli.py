@@ -47,6 +47,14 @@ def bench_command(args: argparse.Namespace) -> None:
 
     for name in args.envs:
         envs.registry.load_env_dict(name)  # fail on an unknown env before measuring anything
+    if args.pettingzoo:
+        rates = {name: bench.bench_parallel_env(name, args.seconds) for name in args.envs}
+        if args.json:
+            print(json.dumps([{"env": n, "parallel_env_steps_per_s": r} for n, r in rates.items()]))
+        else:
+            for name, rate in rates.items():
+                print(f"{name:<22} single-robot PettingZoo env: {rate:,.0f} steps/s")
+        return
     results = bench.run(args.envs, args.num_envs, args.threads, args.seconds)
     if args.json:
         print(json.dumps([r.as_dict() for r in results], indent=2))
@@ -73,6 +81,9 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--seconds", type=float, default=3.0, help="measuring time per figure")
     bench.add_argument(
         "--json", action="store_true", help="print JSON, one object per env and size"
+    )
+    bench.add_argument(
+        "--pettingzoo", action="store_true", help="measure the single-robot PettingZoo env instead"
     )
     bench.set_defaults(run=bench_command)
     return parser

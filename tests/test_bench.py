@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from mademos.bench import bench_env
 from mademos.cli import main
 
@@ -11,7 +13,7 @@ from mademos.cli import main
 def test_bench_env_reports_both_rates_and_their_ratio():
     result = bench_env("quadruped_flat", num_envs=8, threads=1, seconds=0.2)
     assert result.env_steps_per_s > 0 and result.raw_steps_per_s >= result.env_steps_per_s
-    assert result.ratio == result.env_steps_per_s / result.raw_steps_per_s
+    assert result.ratio == pytest.approx(result.env_steps_per_s / result.raw_steps_per_s)
     assert 0 < result.ratio <= 1
 
 

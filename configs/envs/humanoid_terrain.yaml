@@ -8,3 +8,4 @@ domain_rand:
   variants: 8
   push_interval_s: 15.0
   push_velocity: 0.3
+  added_mass_range: [-0.3, 0.3]

@@ -212,11 +212,18 @@ def test_domain_randomization_variants_and_pushes():
     )
     env.reset(seed=0)
     assert len(set(env.sim.variant.tolist())) > 1
-    frictions = {round(float(v.geom_friction[0, 0]), 6) for v in env.sim.variants}
+    assert len(env.sim.variants) == 5 and env.sim.variants[0] is env.model  # nominal + 4 drawn
+    frictions = {round(float(v.geom_friction[0, 0]), 6) for v in env.sim.variants[1:]}
     assert len(frictions) == 4 and all(0.4 <= f <= 1.2 for f in frictions)
     base = env.model.body_mass[1]
-    for variant in env.sim.variants:
+    for variant in env.sim.variants[1:]:
         assert base + 0.5 <= variant.body_mass[1] <= base + 1.0
+    redrawn = make("quadruped_flat", num_envs=2, seed=5, domain_rand={"variants": 4})
+    redrawn.reset(seed=0)
+    same = make("quadruped_flat", num_envs=2, seed=9, domain_rand={"variants": 4})
+    same.reset(seed=0)  # a seeded reset draws the same variants whatever the constructor seed
+    for a, b in zip(redrawn.sim.variants, same.sim.variants, strict=True):
+        np.testing.assert_array_equal(a.geom_friction, b.geom_friction)
     env.step(zeros(env))
     before = env.sim.view("qvel")[:, :2].copy()
     env.step(zeros(env))  # step 2: every robot is pushed (interval of 2 control steps)

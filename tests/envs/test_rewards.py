@@ -27,6 +27,7 @@ def quantities(**kw) -> StepQuantities:
         command=np.array([[0.6, 0.0, 0.0]]),
         q_ref=np.array([[0.4, -1.0]]),
         stance_ref=np.array([[True, True]]),
+        phase=np.array([0.25]),
     )
     base.update(kw)
     assert base["q"].shape == (1, n) and base["contacts"].shape == (1, feet)

@@ -1,0 +1,152 @@
+"""Branches as agents over a batched env: dict-of-agents observations and actions, each value
+with a leading batch dimension N. This is the multi-agent API all three algorithms train on.
+
+Two action modes (paper, Preliminary):
+- `global`: every agent's action is over all motors; the robot's action is the sum
+  a = a_1 + ... + a_n (DEMOS; centralized PPO concatenates the agents' observations).
+- `local`: every agent's action is over its own branch's motors; actions are scattered to their
+  motors and a motor shared by overlapping branches gets the sum of its owners' outputs (MAPPO).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, Literal
+
+import gymnasium as gym
+import numpy as np
+
+from mademos.envs.locomotion import LocomotionEnv
+
+ActionMode = Literal["global", "local"]
+ACTION_MODES = ("global", "local")
+
+
+class BranchActions:
+    """How per-agent actions combine into the robot's action.
+
+    Attributes:
+        agents: branch names, in order.
+        motor_index: agent -> [m_i] indices of the motors its action covers (all motors in
+            global mode, its branch's motors in local mode).
+        low, high: agent -> [m_i] per-motor action bounds.
+    """
+
+    def __init__(self, env: LocomotionEnv, mode: ActionMode):
+        if mode not in ACTION_MODES:
+            raise ValueError(f"action_mode must be one of {ACTION_MODES}, got '{mode}'")
+        self.mode, self.num_motors = mode, env.robot.num_motors
+        self.agents = list(env.robot.branches)
+        every = np.arange(self.num_motors)
+        self.motor_index = {
+            agent: every if mode == "global" else env.robot.motor_indices(agent)
+            for agent in self.agents
+        }
+        self.size = {a: len(i) for a, i in self.motor_index.items()}
+        self._agent_set = set(self.agents)
+        # global: every agent adds to all motors; local: each adds into its own motors, so a
+        # motor on several branches gets the sum of its owners' outputs
+        self._targets = {
+            a: slice(None) if mode == "global" else i for a, i in self.motor_index.items()
+        }
+        self.low = {a: env.action_low[i] for a, i in self.motor_index.items()}
+        self.high = {a: env.action_high[i] for a, i in self.motor_index.items()}
+
+    def space(self, agent: str) -> gym.spaces.Box:
+        return gym.spaces.Box(
+            self.low[agent].astype(np.float32), self.high[agent].astype(np.float32)
+        )
+
+    def combine(self, actions: Mapping[str, np.ndarray], batch: int) -> np.ndarray:
+        """Robot actions [N, n] from {agent: [N, m_i]}: summed (global) or scattered (local)."""
+        if actions.keys() != self._agent_set:
+            missing = [a for a in self.agents if a not in actions]
+            unknown = [a for a in actions if a not in self._agent_set]
+            raise ValueError(
+                f"actions must have one entry per agent {self.agents}; "
+                f"missing {missing}, unknown {unknown}"
+            )
+        total = np.zeros((batch, self.num_motors))
+        for agent, index in self._targets.items():
+            action = actions[agent]
+            if np.shape(action) != (batch, self.size[agent]):
+                raise ValueError(
+                    f"action of agent '{agent}' must have shape {(batch, self.size[agent])}, "
+                    f"got {np.shape(action)}"
+                )
+            total[:, index] += action
+        if not np.isfinite(total).all():
+            bad = [a for a in self.agents if not np.isfinite(actions[a]).all()]
+            raise ValueError(f"actions of agents {bad} contain NaN or inf")
+        return total
+
+
+class BatchedMultiAgentEnv:
+    """A dict-of-agents view over a batched `LocomotionEnv` with a shared reward.
+
+    Attributes:
+        env: the underlying batched env.
+        agents, possible_agents: branch names.
+        num_envs: N.
+        observation_index: agent -> indices of its local observation in the global one.
+    """
+
+    def __init__(self, env: LocomotionEnv, action_mode: ActionMode = "global"):
+        self.env, self.action_mode = env, action_mode
+        self.num_envs = env.num_envs
+        self.actions = BranchActions(env, action_mode)
+        self.possible_agents = list(self.actions.agents)
+        self.agents = list(self.possible_agents)
+        self.observation_index = env.layout.branch_index
+        self._observation_spaces = {
+            agent: gym.spaces.Box(-np.inf, np.inf, (len(index),), np.float32)
+            for agent, index in self.observation_index.items()
+        }
+        self._action_spaces = {agent: self.actions.space(agent) for agent in self.agents}
+        self.state_space = env.single_state_space
+
+    def observation_space(self, agent: str) -> gym.spaces.Box:
+        """One robot's local observation space of `agent`."""
+        return self._observation_spaces[agent]
+
+    def action_space(self, agent: str) -> gym.spaces.Box:
+        """One robot's action space of `agent` (per-motor bounds)."""
+        return self._action_spaces[agent]
+
+    def split(self, obs: np.ndarray) -> dict[str, np.ndarray]:
+        """{agent: [N, d_i]} local observations from global observations [N, D]."""
+        return {agent: obs[:, index] for agent, index in self.observation_index.items()}
+
+    def reset(self, seed: int | None = None, options: dict | None = None):
+        """Returns ({agent: obs [N, d_i]}, {agent: info})."""
+        obs, info = self.env.reset(seed=seed, options=options)
+        return self.split(obs), {agent: info for agent in self.agents}
+
+    def step(self, actions: Mapping[str, np.ndarray]):
+        """Takes {agent: [N, m_i]}; returns five dicts keyed by agent: observations [N, d_i],
+        rewards [N] (shared), terminations [N], truncations [N], infos (the env's step info,
+        including the global `final_obs` rows of robots that were reset)."""
+        obs, reward, terminated, truncated, info = self.env.step(
+            self.actions.combine(actions, self.num_envs)
+        )
+        observations = self.split(obs)
+        return (
+            observations,
+            dict.fromkeys(self.agents, reward),
+            dict.fromkeys(self.agents, terminated),
+            dict.fromkeys(self.agents, truncated),
+            dict.fromkeys(self.agents, info),
+        )
+
+    def state(self) -> np.ndarray:
+        """Privileged state [N, state_dim] for centralized critics."""
+        return self.env.state()
+
+    def close(self) -> None:
+        self.env.close()
+
+    def __getattr__(self, name: str) -> Any:
+        # robot, model, dt, motor_noise, motor_stuck ... come from the batched env
+        if name == "env":
+            raise AttributeError(name)
+        return getattr(self.env, name)

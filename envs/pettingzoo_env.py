@@ -1,0 +1,132 @@
+"""A PettingZoo `ParallelEnv` over one robot: branches are agents, the reward is shared.
+
+Same semantics as the batched multi-agent env (global or local action mode), with one robot and
+no leading batch dimension, for use with other MARL tools. Agents leave `agents` when the
+robot's episode ends; call `reset` to start the next one.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import mujoco
+import numpy as np
+from pettingzoo import ParallelEnv
+
+from mademos.envs.locomotion import LocomotionEnv
+from mademos.envs.multiagent import ActionMode, BatchedMultiAgentEnv
+from mademos.envs.registry import make
+
+RENDER_SIZE = (480, 640)  # height, width
+
+
+class MademosParallelEnv(ParallelEnv):
+    """One robot of a registered env as a PettingZoo parallel env.
+
+    Args:
+        env: a `LocomotionEnv` with num_envs=1.
+        action_mode: `global` (each agent acts on all motors, actions summed) or `local`.
+        render_mode: None or `rgb_array`.
+    """
+
+    metadata = {"name": "mademos", "render_modes": ["rgb_array"], "is_parallelizable": True}  # noqa: RUF012
+
+    def __init__(
+        self, env: LocomotionEnv, action_mode: ActionMode = "global", render_mode: str | None = None
+    ):
+        if env.num_envs != 1:
+            raise ValueError(f"MademosParallelEnv runs one robot, got num_envs={env.num_envs}")
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode must be None or 'rgb_array', got '{render_mode}'")
+        self.batched = BatchedMultiAgentEnv(env, action_mode)
+        self.render_mode = render_mode
+        self.possible_agents = list(self.batched.possible_agents)
+        self.agents: list[str] = []
+        self.state_space = self.batched.state_space
+        self._renderer: mujoco.Renderer | None = None
+        self._render_data: mujoco.MjData | None = None
+
+    def observation_space(self, agent: str):
+        return self.batched.observation_space(agent)
+
+    def action_space(self, agent: str):
+        return self.batched.action_space(agent)
+
+    def reset(self, seed: int | None = None, options: dict | None = None):
+        obs, _ = self.batched.reset(seed=seed, options=options)
+        self.agents = list(self.possible_agents)
+        return {a: o[0] for a, o in obs.items()}, {a: {} for a in self.agents}
+
+    def step(self, actions: dict[str, np.ndarray]):
+        if not self.agents:
+            raise RuntimeError("the episode has ended: call reset() before step()")
+        batched = {a: np.asarray(action, dtype=np.float64)[None] for a, action in actions.items()}
+        obs, rewards, terminations, truncations, infos = self.batched.step(batched)
+        info = infos[self.agents[0]]
+        done = bool(terminations[self.agents[0]][0] or truncations[self.agents[0]][0])
+        if done and "final_obs" in info:
+            # the batched env already reset the robot; report the episode's last observation
+            obs = self.batched.split(info["final_obs"])
+        agent_info = self._agent_info(info)
+        result = (
+            {a: obs[a][0] for a in self.agents},
+            {a: float(rewards[a][0]) for a in self.agents},
+            {a: bool(terminations[a][0]) for a in self.agents},
+            {a: bool(truncations[a][0]) for a in self.agents},
+            {a: dict(agent_info) for a in self.agents},
+        )
+        if done:
+            self.agents = []
+        return result
+
+    @staticmethod
+    def _agent_info(info: dict[str, Any]) -> dict[str, Any]:
+        """Per-robot scalars of the batched step info (reward terms, velocity, falls)."""
+        return {
+            "reward_terms": {k: float(v[0]) for k, v in info["reward_terms"].items()},
+            "forward_velocity": float(info["forward_velocity"][0]),
+            "target_velocity": float(info["target_velocity"][0]),
+            "fell": bool(info["fell"][0]),
+        }
+
+    def state(self) -> np.ndarray:
+        return self.batched.state()[0]
+
+    def render(self) -> np.ndarray | None:
+        """An RGB frame [H, W, 3] uint8 following the robot (offscreen MuJoCo rendering)."""
+        if self.render_mode is None:
+            return None
+        env = self.batched.env
+        if self._renderer is None:
+            self._renderer = mujoco.Renderer(env.model, *RENDER_SIZE)
+            self._render_data = mujoco.MjData(env.model)
+        data = self._render_data
+        mujoco.mj_setState(env.model, data, env.sim.state[0], mujoco.mjtState.mjSTATE_FULLPHYSICS)
+        mujoco.mj_forward(env.model, data)
+        camera = mujoco.MjvCamera()
+        camera.type = mujoco.mjtCamera.mjCAMERA_TRACKING
+        camera.trackbodyid = 1
+        camera.distance, camera.azimuth, camera.elevation = 2.0, 135.0, -20.0
+        self._renderer.update_scene(data, camera)
+        return self._renderer.render()
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+        self.batched.close()
+
+    @property
+    def unwrapped(self) -> MademosParallelEnv:
+        return self
+
+
+def parallel_env(
+    name: str, action_mode: ActionMode = "global", render_mode: str | None = None, **overrides: Any
+) -> MademosParallelEnv:
+    """A PettingZoo ParallelEnv over one robot of env `name` (registered, `terrain` with
+    `urdf=PATH`, or an env YAML file). `seed` may be passed as an override."""
+    seed = overrides.pop("seed", None)
+    sim = {"nthread": 1, **overrides.pop("sim", {})}
+    env = make(name, num_envs=1, seed=seed, sim=sim, **overrides)
+    return MademosParallelEnv(env, action_mode=action_mode, render_mode=render_mode)

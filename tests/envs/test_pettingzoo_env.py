@@ -1,0 +1,83 @@
+"""PettingZoo's own checks on every registered env, in both action modes."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test, render_test
+from pettingzoo.utils.conversions import parallel_to_aec
+
+from mademos.envs import parallel_env, registered
+
+CASES = [(name, mode) for name in registered() for mode in ("global", "local")]
+pytestmark = pytest.mark.filterwarnings("ignore:.*(infinity|recommend agents).*:UserWarning")
+
+
+def opengl_available() -> bool:
+    try:
+        env = parallel_env("quadruped_flat", render_mode="rgb_array")
+        env.reset(seed=0)
+        env.render()
+        env.close()
+    except Exception:
+        return False
+    return True
+
+
+@pytest.mark.parametrize(("name", "mode"), CASES)
+def test_parallel_api(name, mode):
+    parallel_api_test(parallel_env(name, action_mode=mode, seed=0), num_cycles=60)
+
+
+@pytest.mark.parametrize(("name", "mode"), CASES)
+def test_aec_api(name, mode):
+    api_test(parallel_to_aec(parallel_env(name, action_mode=mode, seed=0)), num_cycles=20)
+
+
+@pytest.mark.parametrize(("name", "mode"), CASES)
+def test_seeded_resets_are_reproducible(name, mode):
+    parallel_seed_test(lambda: parallel_env(name, action_mode=mode))
+
+
+@pytest.mark.skipif(not opengl_available(), reason="no OpenGL backend (install OSMesa: libosmesa6)")
+@pytest.mark.parametrize(("name", "mode"), CASES)
+def test_rgb_array_rendering(name, mode):
+    def make(render_mode=None):
+        # render_test first builds the env with "human" only to read its render modes
+        mode_we_have = render_mode if render_mode == "rgb_array" else None
+        return parallel_to_aec(parallel_env(name, action_mode=mode, render_mode=mode_we_have))
+
+    render_test(make)
+
+
+def test_observations_are_float32_in_their_spaces():
+    env = parallel_env("humanoid_flat", action_mode="local", seed=0)
+    obs, infos = env.reset(seed=3)
+    assert (
+        set(obs) == set(env.possible_agents) == {"left_arm", "right_arm", "left_leg", "right_leg"}
+    )
+    for _ in range(5):
+        for agent, value in obs.items():
+            assert value.dtype == np.float32 and env.observation_space(agent).contains(value)
+        actions = {a: env.action_space(a).sample() for a in env.agents}
+        obs, rewards, _, _, infos = env.step(actions)
+    assert len({rewards[a] for a in env.agents}) == 1  # the reward is shared
+    assert env.state().shape == env.state_space.shape
+    assert "reward_terms" in infos["left_leg"]
+    env.close()
+
+
+def test_agents_leave_when_the_episode_ends():
+    env = parallel_env("quadruped_flat", seed=0, episode_length_s=0.06)
+    env.reset(seed=0)
+    zero = {a: np.zeros(env.action_space(a).shape) for a in env.possible_agents}
+    for _ in range(2):
+        _, _, _, truncations, _ = env.step(zero)
+        assert not any(truncations.values()) and env.agents
+    _, _, _, truncations, _ = env.step(zero)
+    assert all(truncations.values()) and env.agents == []
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step(zero)
+    env.reset()
+    assert env.agents == env.possible_agents
+    env.close()
