@@ -375,6 +375,71 @@ class LocomotionEnv:
             axis=1,
         ).astype(np.float32)
 
+    # -- resume -------------------------------------------------------------------------------
+
+    def state_dict(self) -> dict[str, Any]:
+        """Everything that evolves while the env runs (physics, episode bookkeeping, variants,
+        curriculum, malfunctions, random generator), so that a resumed run continues exactly."""
+        variants = self.sim.variants
+        state = {
+            "sim_state": self.sim.state.copy(),
+            "sensordata": self.sim.sensordata.copy(),
+            "variant": self.sim.variant.copy(),
+            "variant_friction": np.stack([v.geom_friction[:, 0] for v in variants]),
+            "variant_mass": np.stack([v.body_mass.copy() for v in variants]),
+            "actions": self.actions.copy(),
+            "last_actions": self.last_actions.copy(),
+            "episode_step": self.episode_step.copy(),
+            "command": self.command.copy(),
+            "origins": self.origins.copy(),
+            "obs": self.obs.copy(),
+            "obs_noise": self.obs_noise.copy(),
+            "stuck_motors": self.stuck_motors.copy(),
+            "stuck_angle": self.stuck_angle.copy(),
+            "randomized": self._randomized,
+            "rng": self.rng.bit_generator.state,
+        }
+        if self.curriculum is not None:
+            state["levels"] = self.curriculum.levels.copy()  # its generator is self.rng
+        return state
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Restores a `state_dict` taken from an env with the same config and num_envs."""
+        if state["sim_state"].shape != self.sim.state.shape:
+            raise ValueError(
+                f"saved env state is for {state['sim_state'].shape[0]} robots with state size "
+                f"{state['sim_state'].shape[1]}, this env has {self.sim.state.shape}"
+            )
+        self.sim.state[:] = state["sim_state"]
+        self.sim.sensordata[:] = state["sensordata"]
+        for variant, friction, mass in zip(
+            self.sim.variants, state["variant_friction"], state["variant_mass"], strict=True
+        ):
+            variant.geom_friction[:, 0] = friction
+            variant.body_mass[:] = mass
+        self.sim.assign_variants(np.arange(self.num_envs), np.asarray(state["variant"]))
+        for name in (
+            "actions",
+            "last_actions",
+            "episode_step",
+            "command",
+            "origins",
+            "obs",
+            "obs_noise",
+            "stuck_motors",
+            "stuck_angle",
+        ):
+            getattr(self, name)[:] = state[name]
+        for index in range(self.robot.num_motors):
+            motor = f"{STUCK_PREFIX}{self.robot.motors[index]}"
+            self.sim.set_equality(
+                motor, bool(self.stuck_motors[index]), float(self.stuck_angle[index])
+            )
+        self._randomized = bool(state["randomized"])
+        self.rng.bit_generator.state = state["rng"]
+        if self.curriculum is not None:
+            self.curriculum.levels[:] = state["levels"]
+
     # -- checks and malfunctions -------------------------------------------------------------
 
     def _checked_actions(self, actions: np.ndarray) -> np.ndarray:

@@ -117,6 +117,15 @@ class BatchedMultiAgentEnv:
         """{agent: [N, d_i]} local observations from global observations [N, D]."""
         return {agent: obs[:, index] for agent, index in self.observation_index.items()}
 
+    def merge(self, observations: Mapping[str, np.ndarray]) -> np.ndarray:
+        """The global observation [N, D]: the union of the agents' observations {agent: [N, d_i]}
+        in motor order (what a centralized actor sees)."""
+        first = next(iter(observations.values()))
+        merged = np.empty((first.shape[0], self.env.layout.global_dim), dtype=first.dtype)
+        for agent, index in self.observation_index.items():
+            merged[:, index] = observations[agent]
+        return merged
+
     def reset(self, seed: int | None = None, options: dict | None = None):
         """Returns ({agent: obs [N, d_i]}, {agent: info})."""
         obs, info = self.env.reset(seed=seed, options=options)

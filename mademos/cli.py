@@ -5,10 +5,13 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
 import warnings
 from collections.abc import Sequence
+from pathlib import Path
 
 from mademos import envs
+from mademos.config import set_dotted, to_dict
 from mademos.errors import MademosError
 from mademos.robot import Robot
 
@@ -41,6 +44,77 @@ def branches_command(args: argparse.Namespace) -> None:
         print(f"  {name:<{width}}  {len(joints):>2}  {', '.join(joints)}")
 
 
+def train_command(args: argparse.Namespace) -> None:
+    """Trains demos, ppo or mappo; writes a run directory."""
+    from mademos import train_config
+    from mademos.config import build, load_yaml, parse_assignment
+    from mademos.trainer import Trainer
+
+    assignments = dict(parse_assignment(text) for text in args.set)
+    flags = {
+        "runner.num_envs": args.num_envs,
+        "runner.total_steps": args.steps,
+        "runner.seed": args.seed,
+        "runner.logger": args.logger,
+    }
+    if args.resume:
+        run_dir = Path(args.resume)
+        saved = load_yaml(run_dir / "config.yaml") if run_dir.is_dir() else None
+        if saved is None:
+            raise MademosError(f"--resume {run_dir}: not a run directory")
+        config = build(train_config.TrainConfig, saved, where=f"{run_dir}/config.yaml")
+        for name, given, kept in (("env", args.env, config.env), ("algo", args.algo, config.algo)):
+            if given is not None and given != kept:
+                raise MademosError(
+                    f"--resume {run_dir} is a {kept} run, but --{name} {given} was given"
+                )
+        if not (run_dir / "checkpoints" / "last.pt").is_file():
+            raise MademosError(f"--resume {run_dir}: no checkpoints/last.pt to resume from")
+        data = set_dotted(to_dict(config), {k: v for k, v in flags.items() if v is not None})
+        config = build(train_config.TrainConfig, set_dotted(data, assignments), where="config")
+        resume = True
+    else:
+        config = train_config.resolve(
+            args.algo or "demos", args.env or "humanoid_terrain", args.config, flags, assignments
+        )
+        stamp = time.strftime("%Y%m%d-%H%M%S")
+        run_dir = Path(
+            args.run_dir or f"runs/{config.env}-{config.algo}-s{config.runner.seed}-{stamp}"
+        )
+        if run_dir.exists() and any(run_dir.iterdir()):
+            raise MademosError(
+                f"run directory {run_dir} is not empty; use --resume {run_dir} to continue it"
+            )
+        resume = False
+    trainer = Trainer(config, run_dir, resume=resume)
+    try:
+        print(
+            f"mademos: training {config.algo} on {config.env} with {config.runner.num_envs} robots "
+            f"for {config.runner.total_steps:,} steps -> {run_dir}",
+            file=sys.stderr,
+        )
+        trainer.train()
+    finally:
+        trainer.close()
+    print(run_dir)
+
+
+def eval_command(args: argparse.Namespace) -> None:
+    """Evaluates a run's deterministic policy for one episode."""
+    from mademos.run import evaluate, load_run
+
+    run = load_run(args.run_dir, args.checkpoint)
+    result = evaluate(run, num_envs=args.num_envs, seed=args.seed)
+    result.update(run.checkpoint)
+    print(
+        json.dumps(result, indent=2)
+        if args.json
+        else "  ".join(
+            f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in result.items()
+        )
+    )
+
+
 def bench_command(args: argparse.Namespace) -> None:
     """Prints raw physics vs env step throughput per env and batch size."""
     from mademos import bench
@@ -71,6 +145,35 @@ def build_parser() -> argparse.ArgumentParser:
     )
     branches.add_argument("--json", action="store_true", help="print JSON instead of a table")
     branches.set_defaults(run=branches_command)
+
+    train = commands.add_parser("train", help="train demos, ppo or mappo on an env")
+    train.add_argument("--algo", choices=["demos", "ppo", "mappo"], help="default: demos")
+    train.add_argument("--env", help="a registered env (default: humanoid_terrain)")
+    train.add_argument("--num-envs", type=positive_int, help="robots simulated together")
+    train.add_argument("--steps", type=positive_int, help="total environment steps")
+    train.add_argument("--seed", type=int)
+    train.add_argument("--config", help="a YAML file of config overrides")
+    train.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override one config value, e.g. ppo.learning_rate=1e-3 (repeatable)",
+    )
+    train.add_argument(
+        "--run-dir", help="where to write the run (default: runs/ENV-ALGO-sSEED-TIME)"
+    )
+    train.add_argument("--logger", choices=["none", "wandb"])
+    train.add_argument("--resume", metavar="RUN_DIR", help="continue a stopped run")
+    train.set_defaults(run=train_command)
+
+    evaluation = commands.add_parser("eval", help="evaluate a run's policy for one episode")
+    evaluation.add_argument("run_dir")
+    evaluation.add_argument("--checkpoint", default="last", help="last, or an iteration number")
+    evaluation.add_argument("--num-envs", type=positive_int, default=64)
+    evaluation.add_argument("--seed", type=int, default=1)
+    evaluation.add_argument("--json", action="store_true")
+    evaluation.set_defaults(run=eval_command)
 
     from mademos.bench import DEFAULT_ENVS, DEFAULT_SIZES
 

@@ -1,0 +1,182 @@
+"""The three actors. They differ only in how observations reach motors:
+
+- `CentralizedActor` (ppo): one MLP, global observation -> all motors.
+- `LocalActors` (mappo): one MLP per branch, local observation -> the branch's own motors.
+- `DemosActor` (demos): one MLP per branch, local observation -> all motors; the action mean is
+  the sum over branches of mask_i * pi_i(o_i) (paper, Methods).
+
+Every actor reads the global observation [B, D] (the union of the agents' observations) and
+picks each branch's local part with its index; every actor has a learned log std [n] and
+reports per-agent action means for the multi-agent env's action mode.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import torch
+from torch import nn
+
+from mademos.algos.networks import GroupedMLP, mlp
+
+
+class Actor(nn.Module):
+    """Base: a diagonal Gaussian policy over n motors with a learned state-independent std.
+
+    Attributes:
+        agents: branch names.
+        num_motors: n.
+        log_std: [n] learned log standard deviation.
+    """
+
+    action_mode = "global"
+
+    def __init__(self, agents: Sequence[str], num_motors: int, init_std: float):
+        super().__init__()
+        self.agents, self.num_motors = list(agents), num_motors
+        self.log_std = nn.Parameter(torch.full((num_motors,), float(torch.tensor(init_std).log())))
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        """Action mean [B, n] from global observations [B, D]."""
+        raise NotImplementedError
+
+    def agent_means(self, obs: torch.Tensor) -> dict[str, torch.Tensor]:
+        """Per-agent means in the agents' action spaces; combined by the env they give forward()."""
+        raise NotImplementedError
+
+    def distribution(self, obs: torch.Tensor) -> torch.distributions.Normal:
+        mean = self(obs)
+        return torch.distributions.Normal(mean, self.log_std.exp().expand_as(mean))
+
+
+def padded_index(indices: Sequence[Sequence[int]], pad: int) -> torch.Tensor:
+    """[g, max len] index rows, short rows filled with `pad`."""
+    width = max(len(i) for i in indices)
+    return torch.tensor([list(i) + [pad] * (width - len(i)) for i in indices], dtype=torch.long)
+
+
+class BranchNetworks(nn.Module):
+    """One MLP per branch on its local observation, evaluated in one grouped pass.
+
+    Args:
+        obs_index: agent -> indices of its local observation in the global one (D entries).
+        obs_dim: D.
+        hidden: hidden sizes of every branch MLP.
+        out_sizes: output size per agent.
+    """
+
+    def __init__(
+        self,
+        obs_index: Mapping[str, Sequence[int]],
+        obs_dim: int,
+        hidden: Sequence[int],
+        out_sizes: Sequence[int],
+    ):
+        super().__init__()
+        indices = [list(i) for i in obs_index.values()]
+        # padding points at an extra zero column appended to the observation
+        self.register_buffer("gather", padded_index(indices, pad=obs_dim), persistent=False)
+        self.nets = GroupedMLP([len(i) for i in indices], hidden, out_sizes, output_gain=0.01)
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        """Global observations [B, D] -> branch outputs [g, B, max out]."""
+        padded = torch.cat([obs, obs.new_zeros(obs.shape[0], 1)], dim=1)
+        return self.nets(padded[:, self.gather].transpose(0, 1))
+
+
+class CentralizedActor(Actor):
+    """One MLP [512, 256, 128] ELU on the global observation. In the multi-agent env's global
+    mode each agent carries an equal share of the action."""
+
+    def __init__(
+        self,
+        obs_dim: int,
+        agents: Sequence[str],
+        num_motors: int,
+        hidden: Sequence[int] = (512, 256, 128),
+        init_std: float = 1.0,
+    ):
+        super().__init__(agents, num_motors, init_std)
+        self.net = mlp(obs_dim, hidden, num_motors, output_gain=0.01)
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        return self.net(obs)
+
+    def agent_means(self, obs: torch.Tensor) -> dict[str, torch.Tensor]:
+        share = self(obs) / len(self.agents)
+        return dict.fromkeys(self.agents, share)
+
+
+class DemosActor(Actor):
+    """One MLP [256, 128, 64] per branch from its local observation to every motor.
+
+    Attributes:
+        mask: [branches, n] multiplies each branch's output; decoupling zeroes entries.
+        branch_motors: [branches, n] 1 where the motor belongs to the branch.
+    """
+
+    def __init__(
+        self,
+        obs_index: Mapping[str, Sequence[int]],
+        branch_motor_index: Mapping[str, Sequence[int]],
+        obs_dim: int,
+        num_motors: int,
+        hidden: Sequence[int] = (256, 128, 64),
+        init_std: float = 1.0,
+    ):
+        super().__init__(list(obs_index), num_motors, init_std)
+        self.branches = BranchNetworks(obs_index, obs_dim, hidden, [num_motors] * len(obs_index))
+        membership = torch.zeros(len(self.agents), num_motors)
+        for i, agent in enumerate(self.agents):
+            membership[i, list(branch_motor_index[agent])] = 1.0
+        self.register_buffer("branch_motors", membership)
+        self.register_buffer("mask", torch.ones(len(self.agents), num_motors))
+
+    def branch_outputs(self, obs: torch.Tensor) -> torch.Tensor:
+        """Masked outputs pi_i(o_i) [B, branches, n]."""
+        return self.branches(obs).transpose(0, 1) * self.mask
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        return self.branch_outputs(obs).sum(dim=1)
+
+    def agent_means(self, obs: torch.Tensor) -> dict[str, torch.Tensor]:
+        outputs = self.branch_outputs(obs)
+        return {agent: outputs[:, i] for i, agent in enumerate(self.agents)}
+
+
+class LocalActors(Actor):
+    """One MLP [256, 128, 64] per branch from its local observation to its own motors; a motor
+    shared by overlapping branches gets the sum of its owners' outputs (MAPPO)."""
+
+    action_mode = "local"
+
+    def __init__(
+        self,
+        obs_index: Mapping[str, Sequence[int]],
+        branch_motor_index: Mapping[str, Sequence[int]],
+        obs_dim: int,
+        num_motors: int,
+        hidden: Sequence[int] = (256, 128, 64),
+        init_std: float = 1.0,
+    ):
+        super().__init__(list(obs_index), num_motors, init_std)
+        motors = [list(branch_motor_index[a]) for a in self.agents]
+        self.sizes = [len(m) for m in motors]
+        self.branches = BranchNetworks(obs_index, obs_dim, hidden, self.sizes)
+        # scatter target of every padded output: padding goes to an extra, dropped column
+        self.register_buffer("scatter", padded_index(motors, pad=num_motors), persistent=False)
+
+    def agent_means(self, obs: torch.Tensor) -> dict[str, torch.Tensor]:
+        outputs = self.branches(obs)
+        return {
+            agent: outputs[i, :, :size]
+            for i, (agent, size) in enumerate(zip(self.agents, self.sizes, strict=True))
+        }
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        outputs = self.branches(obs)  # [g, B, max m]
+        mean = obs.new_zeros(obs.shape[0], self.num_motors + 1)
+        mean = mean.index_add(
+            1, self.scatter.reshape(-1), outputs.transpose(0, 1).reshape(obs.shape[0], -1)
+        )
+        return mean[:, : self.num_motors]

@@ -1,0 +1,207 @@
+"""The PPO core shared by ppo, mappo and demos: loss terms as pure functions and the update.
+
+Shapes: B samples in a minibatch, n motors.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+from torch import nn
+
+from mademos.algos.actors import Actor, DemosActor
+from mademos.algos.critic import Critic
+from mademos.algos.demos import decentralization_loss
+from mademos.algos.normalizer import RunningNormalizer
+from mademos.algos.storage import RolloutStorage
+
+
+@dataclass
+class PPOConfig:
+    """PPO hyperparameters; defaults are the paper's table (and rsl_rl's where it is silent).
+
+    Attributes:
+        steps_per_env: rollout length per robot and iteration.
+        epochs: passes over each rollout.
+        minibatches: minibatches per pass.
+        learning_rate: initial learning rate (adapted from the KL).
+        weight_decay: AdamW weight decay.
+        gamma, lam: discount and GAE lambda.
+        clip: surrogate ratio and value clipping range.
+        entropy_coef: entropy bonus weight.
+        value_coef: value loss weight.
+        desired_kl: target KL of the adaptive learning rate (0: fixed learning rate).
+        max_grad_norm: gradient-norm clip.
+        init_std: initial action standard deviation.
+        demos_lambda: weight of the decentralization objective J_de (demos only).
+        demos_p: the p of its L-p norm.
+    """
+
+    steps_per_env: int = 24
+    epochs: int = 5
+    minibatches: int = 4
+    learning_rate: float = 5e-4
+    weight_decay: float = 0.01
+    gamma: float = 0.99
+    lam: float = 0.95
+    clip: float = 0.2
+    entropy_coef: float = 0.005
+    value_coef: float = 1.0
+    desired_kl: float = 0.01
+    max_grad_norm: float = 1.0
+    init_std: float = 1.0
+    demos_lambda: float = 0.01
+    demos_p: float = 2.0
+
+    def __post_init__(self):
+        if self.learning_rate <= 0:
+            raise ValueError(f"learning_rate must be positive, got {self.learning_rate}")
+        if self.steps_per_env < 1 or self.epochs < 1 or self.minibatches < 1:
+            raise ValueError("steps_per_env, epochs and minibatches must be at least 1")
+        if not 0 < self.gamma <= 1 or not 0 <= self.lam <= 1:
+            raise ValueError("gamma must be in (0, 1] and lam in [0, 1]")
+        if self.clip <= 0 or self.max_grad_norm <= 0 or self.init_std <= 0:
+            raise ValueError("clip, max_grad_norm and init_std must be positive")
+        if self.demos_lambda < 0 or self.demos_p < 1:
+            raise ValueError("demos_lambda must be >= 0 and demos_p >= 1")
+
+
+def surrogate_loss(
+    log_probs: torch.Tensor, old_log_probs: torch.Tensor, advantages: torch.Tensor, clip: float
+) -> torch.Tensor:
+    """Clipped surrogate [B] -> scalar: -mean(min(r A, clip(r, 1 +- clip) A))."""
+    ratio = torch.exp(log_probs - old_log_probs)
+    clipped = ratio.clamp(1.0 - clip, 1.0 + clip)
+    return -torch.min(ratio * advantages, clipped * advantages).mean()
+
+
+def value_loss(
+    values: torch.Tensor, old_values: torch.Tensor, returns: torch.Tensor, clip: float
+) -> torch.Tensor:
+    """Clipped value loss [B] -> scalar: mean(max((v - R)^2, (v_clipped - R)^2))."""
+    clipped = old_values + (values - old_values).clamp(-clip, clip)
+    return torch.max((values - returns).square(), (clipped - returns).square()).mean()
+
+
+def gaussian_kl(
+    old_mean: torch.Tensor, old_std: torch.Tensor, mean: torch.Tensor, std: torch.Tensor
+) -> torch.Tensor:
+    """KL(old || new) of diagonal Gaussians [B, n] -> scalar batch mean."""
+    kl = (
+        torch.log(std / old_std)
+        + (old_std.square() + (old_mean - mean).square()) / (2 * std.square())
+        - 0.5
+    )
+    return kl.sum(dim=-1).mean()
+
+
+def adapt_learning_rate(lr: float, kl: float, desired: float) -> float:
+    """rsl_rl's schedule: shrink by 1.5 when the KL is over twice the target, grow by 1.5 when
+    under half of it, within [1e-5, 1e-2]."""
+    if kl > 2.0 * desired:
+        return max(1e-5, lr / 1.5)
+    if 0.0 < kl < desired / 2.0:
+        return min(1e-2, lr * 1.5)
+    return lr
+
+
+class ActorCritic(nn.Module):
+    """An actor, the centralized critic and their input normalizers.
+
+    Args:
+        actor: one of the three actors.
+        critic: the value network on the privileged state.
+        obs_dim, state_dim: sizes of the global observation and privileged state.
+    """
+
+    def __init__(self, actor: Actor, critic: Critic, obs_dim: int, state_dim: int):
+        super().__init__()
+        self.actor, self.critic = actor, critic
+        self.obs_normalizer = RunningNormalizer(obs_dim)
+        self.state_normalizer = RunningNormalizer(state_dim)
+
+    def normalize(
+        self, obs: torch.Tensor, state: torch.Tensor
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        return self.obs_normalizer(obs), self.state_normalizer(state)
+
+    def update_normalizers(self, obs: torch.Tensor, state: torch.Tensor) -> None:
+        self.obs_normalizer.update(obs)
+        self.state_normalizer.update(state)
+
+
+class PPO:
+    """The update: clipped surrogate + value loss - entropy bonus (+ lambda J_de for DEMOS).
+
+    Args:
+        policy: the actor-critic being trained.
+        config: hyperparameters.
+    """
+
+    def __init__(self, policy: ActorCritic, config: PPOConfig):
+        self.policy, self.config = policy, config
+        self.learning_rate = config.learning_rate
+        self.optimizer = torch.optim.AdamW(
+            policy.parameters(), lr=config.learning_rate, weight_decay=config.weight_decay
+        )
+
+    def losses(self, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+        """Every loss term of one minibatch (normalized obs and states) as scalars."""
+        c, actor = self.config, self.policy.actor
+        demos = isinstance(actor, DemosActor) and c.demos_lambda > 0
+        outputs = actor.branch_outputs(batch["obs"]) if demos else None
+        mean = outputs.sum(dim=1) if outputs is not None else actor(batch["obs"])
+        std = actor.log_std.exp().expand_as(mean)
+        distribution = torch.distributions.Normal(mean, std)
+        log_probs = distribution.log_prob(batch["actions"]).sum(dim=-1)
+        advantages = batch["advantages"]
+        advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8)
+        terms = {
+            "surrogate": surrogate_loss(log_probs, batch["log_probs"], advantages, c.clip),
+            "value": value_loss(
+                self.policy.critic(batch["states"]), batch["values"], batch["returns"], c.clip
+            ),
+            "entropy": distribution.entropy().sum(dim=-1).mean(),
+        }
+        with torch.no_grad():
+            terms["kl"] = gaussian_kl(batch["means"], batch["stds"], mean, std)
+        if outputs is not None:
+            terms["decentralization"] = decentralization_loss(
+                outputs, actor.branch_motors, c.demos_p
+            )
+        return terms
+
+    def total_loss(self, terms: dict[str, torch.Tensor]) -> torch.Tensor:
+        c = self.config
+        loss = (
+            terms["surrogate"] + c.value_coef * terms["value"] - c.entropy_coef * terms["entropy"]
+        )
+        if "decentralization" in terms:
+            loss = loss + c.demos_lambda * terms["decentralization"]
+        return loss
+
+    def update(self, storage: RolloutStorage, generator: torch.Generator) -> dict[str, float]:
+        """Epochs of minibatch updates; returns each term's mean and the final learning rate."""
+        c = self.config
+        sums: dict[str, float] = {}
+        count = 0
+        for batch in storage.minibatches(c.minibatches, c.epochs, generator):
+            terms = self.losses(batch)
+            if c.desired_kl > 0:
+                self.learning_rate = adapt_learning_rate(
+                    self.learning_rate, float(terms["kl"]), c.desired_kl
+                )
+                for group in self.optimizer.param_groups:
+                    group["lr"] = self.learning_rate
+            self.optimizer.zero_grad(set_to_none=True)
+            self.total_loss(terms).backward()
+            nn.utils.clip_grad_norm_(self.policy.parameters(), c.max_grad_norm)
+            self.optimizer.step()
+            for name, value in terms.items():
+                sums[name] = sums.get(name, 0.0) + float(value.detach())
+            count += 1
+        means = {f"loss/{name}": total / count for name, total in sums.items()}
+        means["learning_rate"] = self.learning_rate
+        means["action_std"] = float(self.policy.actor.log_std.detach().exp().mean())
+        return means

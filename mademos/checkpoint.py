@@ -1,0 +1,63 @@
+"""Checkpoints: written atomically (a killed run never leaves a broken `last.pt`), loaded with
+`weights_only=True` (no arbitrary code from a checkpoint file)."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from mademos.errors import MademosError
+
+NUMPY_TAG = "__numpy__"
+
+
+def to_saveable(obj: Any) -> Any:
+    """Numpy arrays become tagged tensors, recursively, so weights_only loading accepts them."""
+    if isinstance(obj, np.ndarray):
+        return {NUMPY_TAG: torch.from_numpy(np.ascontiguousarray(obj)), "dtype": str(obj.dtype)}
+    if isinstance(obj, dict):
+        return {k: to_saveable(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return type(obj)(to_saveable(v) for v in obj)
+    if isinstance(obj, np.generic):
+        return obj.item()
+    return obj
+
+
+def from_saveable(obj: Any) -> Any:
+    """Inverse of `to_saveable`."""
+    if isinstance(obj, dict):
+        if NUMPY_TAG in obj:
+            return obj[NUMPY_TAG].numpy().astype(obj["dtype"], copy=True)
+        return {k: from_saveable(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return type(obj)(from_saveable(v) for v in obj)
+    return obj
+
+
+def save_atomic(payload: dict[str, Any], path: Path) -> None:
+    """Writes `payload` to `path` through a temporary file in the same folder and a rename."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp")
+    with open(tmp, "wb") as handle:
+        torch.save(to_saveable(payload), handle)
+        handle.flush()
+        os.fsync(handle.fileno())
+    os.replace(tmp, path)
+
+
+def load(path: Path) -> dict[str, Any]:
+    """Reads a checkpoint; a missing or unreadable file is a MademosError naming it."""
+    if not path.is_file():
+        raise MademosError(f"{path}: no such checkpoint")
+    try:
+        payload = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as err:
+        raise MademosError(f"{path}: not a readable mademos checkpoint ({err})") from None
+    if not isinstance(payload, dict) or "iteration" not in payload:
+        raise MademosError(f"{path}: not a mademos checkpoint (no iteration)")
+    return from_saveable(payload)

@@ -1,0 +1,72 @@
+"""Plots made at the end of a run, from its metrics.csv: the learning curve and, for DEMOS, the
+connection-strength grid over training (paper's figure: subplot (i, j) is the influence of
+branch i on branch j, C_ij / C_jj)."""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+
+def read_metrics(path: Path) -> dict[str, list[float]]:
+    """metrics.csv as columns."""
+    with open(path, newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    return {
+        key: [float(r[key]) if r[key] not in ("", "nan") else float("nan") for r in rows]
+        for key in (rows[0] if rows else {})
+    }
+
+
+def connection_column(source: str, target: str) -> str:
+    return f"connection/{source}->{target}"
+
+
+def learning_curve(runs: dict[str, dict[str, list[float]]], path: Path, title: str = "") -> None:
+    """Mean episode return and forward velocity against env steps, one line per run."""
+    figure, (ret, vel) = plt.subplots(1, 2, figsize=(11, 4))
+    for label, metrics in runs.items():
+        ret.plot(metrics["env_steps"], metrics["episode_return"], label=label)
+        vel.plot(metrics["env_steps"], metrics["forward_velocity"], label=label)
+    if runs:
+        target = next(iter(runs.values()))["target_velocity"]
+        vel.plot(next(iter(runs.values()))["env_steps"], target, "k--", lw=1, label="target")
+    ret.set(xlabel="env steps", ylabel="mean episode return", title=title or "learning curve")
+    vel.set(xlabel="env steps", ylabel="forward velocity [m/s]", title="forward velocity")
+    for axis in (ret, vel):
+        axis.grid(alpha=0.3)
+        axis.legend()
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def connection_grid(
+    metrics: dict[str, list[float]], branches: Sequence[str], path: Path, threshold: float
+) -> None:
+    """Grid of C_ij / C_jj over env steps; diagonal panels are 1 by definition and left empty."""
+    n = len(branches)
+    figure, axes = plt.subplots(n, n, figsize=(2.6 * n, 2.2 * n), sharex=True, squeeze=False)
+    steps = metrics["env_steps"]
+    for i, source in enumerate(branches):
+        for j, target in enumerate(branches):
+            axis = axes[i][j]
+            if i == j:
+                axis.axis("off")
+                axis.text(0.5, 0.5, source, ha="center", va="center", fontsize=10)
+                continue
+            axis.plot(steps, metrics[connection_column(source, target)], lw=1.2)
+            axis.axhline(threshold, color="r", ls="--", lw=0.8)
+            axis.set_ylim(bottom=0)
+            axis.set_title(f"{source} -> {target}", fontsize=8)
+            axis.tick_params(labelsize=7)
+    figure.suptitle(f"relative connection strength C_ij / C_jj (threshold {threshold})")
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)

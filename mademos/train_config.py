@@ -1,0 +1,110 @@
+"""The typed training config, resolved from defaults, YAML files and command-line overrides.
+
+Resolution order (later wins): dataclass defaults (the paper's values) -> configs/train.yaml
+-> configs/algos/<algo>.yaml -> --config FILE -> --num-envs/--steps/--seed -> --set key=value.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from mademos.algos.ppo import PPOConfig
+from mademos.config import build, load_yaml, merge, set_dotted
+from mademos.errors import ConfigError
+
+ALGOS = ("demos", "ppo", "mappo")
+LOGGERS = ("none", "wandb")
+
+
+@dataclass
+class RunnerConfig:
+    """The training loop.
+
+    Attributes:
+        num_envs: robots simulated together. The paper used 4096 on a GPU simulator; the
+            default fits a 2-core CPU.
+        total_steps: environment steps (robot control steps) to train for.
+        seed: seeds the env, torch and minibatch order.
+        save_interval: iterations between checkpoints.
+        keep_checkpoints: how many iteration checkpoints to keep (plus `last.pt`).
+        logger: `none` or `wandb` (offline when no account is configured).
+        device: `auto` (GPU when present), `cpu` or `cuda`.
+        torch_threads: CPU threads for the networks (0: leave torch's default).
+        progress: show a progress bar.
+    """
+
+    num_envs: int = 512
+    total_steps: int = 20_000_000
+    seed: int = 0
+    save_interval: int = 50
+    keep_checkpoints: int = 3
+    logger: str = "none"
+    device: str = "auto"
+    torch_threads: int = 0
+    progress: bool = True
+
+    def __post_init__(self):
+        if self.num_envs < 1 or self.total_steps < 1:
+            raise ValueError("num_envs and total_steps must be at least 1")
+        if self.save_interval < 1 or self.keep_checkpoints < 1:
+            raise ValueError("save_interval and keep_checkpoints must be at least 1")
+        if self.logger not in LOGGERS:
+            raise ValueError(f"logger must be one of {LOGGERS}, got '{self.logger}'")
+        if self.device not in ("auto", "cpu", "cuda"):
+            raise ValueError(f"device must be auto, cpu or cuda, got '{self.device}'")
+
+
+@dataclass
+class TrainConfig:
+    """Everything a run needs; saved as config.yaml in the run directory.
+
+    Attributes:
+        algo: demos, ppo or mappo.
+        env: a registered env name (or an env YAML path).
+        env_config: overrides of the env's config (same keys as configs/envs/*.yaml).
+        actor_hidden: actor MLP sizes (ppo: [512, 256, 128]; demos and mappo: [256, 128, 64]
+            per branch).
+        critic_hidden: the centralized critic's MLP sizes.
+        connection_threshold: eta, relative connection strength below which a connection is
+            weak (paper: 0.04); drawn in the connection-strength plot.
+    """
+
+    algo: str = "demos"
+    env: str = "humanoid_terrain"
+    env_config: dict[str, Any] = field(default_factory=dict)
+    runner: RunnerConfig = field(default_factory=RunnerConfig)
+    ppo: PPOConfig = field(default_factory=PPOConfig)
+    actor_hidden: list[int] = field(default_factory=lambda: [256, 128, 64])
+    critic_hidden: list[int] = field(default_factory=lambda: [512, 256, 128])
+    connection_threshold: float = 0.04
+
+    def __post_init__(self):
+        if self.algo not in ALGOS:
+            raise ValueError(f"unknown algorithm '{self.algo}'; choose one of {', '.join(ALGOS)}")
+
+
+def config_file(*parts: str) -> Path:
+    return Path(str(resources.files("mademos.configs").joinpath(*parts)))
+
+
+def resolve(
+    algo: str,
+    env: str,
+    config_path: str | Path | None = None,
+    flags: dict[str, Any] | None = None,
+    assignments: dict[str, Any] | None = None,
+) -> TrainConfig:
+    """The training config for `algo` on `env` with every override applied and checked."""
+    if algo not in ALGOS:
+        raise ConfigError(f"unknown algorithm '{algo}'; choose one of {', '.join(ALGOS)}")
+    data: dict[str, Any] = load_yaml(config_file("train.yaml"))
+    data = merge(data, load_yaml(config_file("algos", f"{algo}.yaml")))
+    if config_path is not None:
+        data = merge(data, load_yaml(Path(config_path)))
+    data = merge(data, {"algo": algo, "env": env})
+    data = set_dotted(data, {k: v for k, v in (flags or {}).items() if v is not None})
+    data = set_dotted(data, assignments or {})
+    return build(TrainConfig, data, where="config")
