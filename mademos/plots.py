@@ -30,7 +30,7 @@ def connection_column(source: str, target: str) -> str:
 
 def learning_curve(runs: dict[str, dict[str, list[float]]], path: Path, title: str = "") -> None:
     """Mean episode return and forward velocity against env steps, one line per run."""
-    figure, (ret, vel) = plt.subplots(1, 2, figsize=(11, 4))
+    figure, (ret, vel) = plt.subplots(1, 2, figsize=(11, 4), layout="constrained")
     for label, metrics in runs.items():
         ret.plot(metrics["env_steps"], metrics["episode_return"], label=label)
         vel.plot(metrics["env_steps"], metrics["forward_velocity"], label=label)
@@ -42,7 +42,6 @@ def learning_curve(runs: dict[str, dict[str, list[float]]], path: Path, title: s
     for axis in (ret, vel):
         axis.grid(alpha=0.3)
         axis.legend()
-    figure.tight_layout()
     figure.savefig(path, dpi=110)
     plt.close(figure)
 
@@ -52,7 +51,9 @@ def connection_grid(
 ) -> None:
     """Grid of C_ij / C_jj over env steps; diagonal panels are 1 by definition and left empty."""
     n = len(branches)
-    figure, axes = plt.subplots(n, n, figsize=(2.6 * n, 2.2 * n), sharex=True, squeeze=False)
+    figure, axes = plt.subplots(
+        n, n, figsize=(2.6 * n, 2.2 * n), sharex=True, squeeze=False, layout="constrained"
+    )
     steps = metrics["env_steps"]
     for i, source in enumerate(branches):
         for j, target in enumerate(branches):
@@ -67,6 +68,5 @@ def connection_grid(
             axis.set_title(f"{source} -> {target}", fontsize=8)
             axis.tick_params(labelsize=7)
     figure.suptitle(f"relative connection strength C_ij / C_jj (threshold {threshold})")
-    figure.tight_layout()
     figure.savefig(path, dpi=110)
     plt.close(figure)

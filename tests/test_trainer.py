@@ -1,0 +1,209 @@
+"""The trainer: learning on an easy env, run directories, resume, load_run, bad configs."""
+
+from __future__ import annotations
+
+import csv
+import shutil
+
+import numpy as np
+import pytest
+import torch
+
+from mademos import ConfigError, MademosError, train_config
+from mademos.checkpoint import load
+from mademos.cli import main
+from mademos.run import load_run
+from mademos.trainer import Trainer
+
+EASY = {"env_config.episode_length_s": 5.0}
+TIMING = {"steps_per_s", "collect_s", "update_s"}
+
+
+def config(algo, num_envs=16, iterations=2, **assignments):
+    steps = 24 * num_envs * iterations
+    flags = {"runner.num_envs": num_envs, "runner.total_steps": steps, "runner.progress": False}
+    return train_config.resolve(
+        algo, "quadruped_flat", flags=flags, assignments={**EASY, **assignments}
+    )
+
+
+def rows(run_dir):
+    with open(run_dir / "metrics.csv", newline="") as handle:
+        return list(csv.DictReader(handle))
+
+
+@pytest.mark.parametrize("algo", ["ppo", "demos", "mappo"])
+def test_short_training_improves_reward(algo, tmp_path):
+    # CI-sized: 46k steps with a fixed, larger learning rate; the paper-sized learning checks
+    # are benchmarks (docs/BENCHMARKS.md)
+    fast = {"ppo.desired_kl": 0.0, "ppo.learning_rate": 1e-3}
+    trainer = Trainer(config(algo, num_envs=64, iterations=30, **fast), tmp_path / algo)
+    trainer.train()
+    trainer.close()
+    rewards = [float(r["reward"]) for r in rows(tmp_path / algo)]
+    assert len(rewards) == 30
+    assert np.mean(rewards[-5:]) > 1.3 * np.mean(rewards[:5])
+
+
+def test_run_directory_contents(tmp_path):
+    run = tmp_path / "run"
+    trainer = Trainer(
+        config("demos", iterations=3, **{"runner.save_interval": 1, "runner.keep_checkpoints": 2}),
+        run,
+    )
+    trainer.train()
+    trainer.close()
+    assert (run / "config.yaml").is_file()
+    assert sorted(p.name for p in (run / "checkpoints").iterdir()) == [
+        "iter_000002.pt",
+        "iter_000003.pt",
+        "last.pt",
+    ]
+    assert (run / "plots" / "learning_curve.png").stat().st_size > 0
+    assert (run / "plots" / "connection_strength.png").stat().st_size > 0
+    metrics = rows(run)
+    assert [r["iteration"] for r in metrics] == ["1", "2", "3"]
+    for column in (
+        "reward",
+        "episode_length",
+        "fall_rate",
+        "steps_per_s",
+        "loss/surrogate",
+        "loss/decentralization",
+        "loss/kl",
+        "learning_rate",
+        "reward/gait_pose",
+        "reward/tracking_lin_vel",
+        "connection/FL_leg->RR_leg",
+    ):
+        assert column in metrics[0], column
+    assert "connection/FL_leg->FL_leg" not in metrics[0]
+
+
+def test_resume_gives_the_same_next_iteration(tmp_path):
+    run = tmp_path / "run"
+    cfg = config("demos", iterations=3, **{"runner.save_interval": 2})
+    first = Trainer(cfg, run)
+    for _ in range(2):
+        first.run_iteration()
+    first.save()
+    shutil.copytree(run, tmp_path / "stopped")
+    expected = first.run_iteration()
+    expected_params = [p.detach().clone() for p in first.policy.parameters()]
+    first.close()
+
+    resumed = Trainer(cfg, tmp_path / "stopped", resume=True)
+    assert resumed.iteration == 2
+    got = resumed.run_iteration()
+    for key in expected.keys() - TIMING:
+        assert got[key] == pytest.approx(expected[key], nan_ok=True), key
+    for a, b in zip(expected_params, resumed.policy.parameters(), strict=True):
+        assert torch.equal(a, b)
+    resumed.close()
+
+
+def test_resume_drops_metrics_written_after_the_checkpoint(tmp_path):
+    run = tmp_path / "run"
+    trainer = Trainer(config("ppo", iterations=3, **{"runner.save_interval": 2}), run)
+    for _ in range(2):
+        trainer.run_iteration()
+    trainer.save()
+    trainer.run_iteration()  # logged, but the run "dies" before the next checkpoint
+    trainer.close()
+    assert len(rows(run)) == 3
+    resumed = Trainer(trainer.config, run, resume=True)
+    resumed.train()
+    resumed.close()
+    assert [r["iteration"] for r in rows(run)] == ["1", "2", "3"]
+
+
+def test_load_run_gives_a_deterministic_masked_policy(tmp_path):
+    run = tmp_path / "run"
+    trainer = Trainer(config("demos", iterations=1), run)
+    trainer.train()
+    trainer.close()
+    loaded = load_run(run)
+    assert loaded.config.algo == "demos" and loaded.checkpoint["iteration"] == 1
+    env = loaded.make_env(3)
+    obs, _ = env.reset(seed=0)
+    actions = loaded.policy(obs)
+    assert actions.shape == (3, 12)
+    np.testing.assert_array_equal(actions, loaded.policy(obs))
+    loaded.actor_critic.actor.mask[:] = 0.0
+    np.testing.assert_array_equal(loaded.policy(obs), 0.0)
+    env.close()
+
+
+def test_exported_agent_policy_uses_only_its_own_observation(tmp_path):
+    run = tmp_path / "run"
+    trainer = Trainer(config("mappo", iterations=1), run)
+    trainer.train()
+    trainer.close()
+    loaded = load_run(run)
+    policy = loaded.agent_policy()
+    env = loaded.make_env(2)
+    obs, _ = env.reset(seed=0)
+    robot = loaded.policy(obs)
+    for agent in env.agents:
+        action = policy(agent, obs[agent][0])
+        assert action.shape == (3,)
+        np.testing.assert_allclose(action, robot[0, env.robot.motor_indices(agent)], atol=1e-5)
+    with pytest.raises(ValueError, match="unknown agent"):
+        policy("tail", obs["FL_leg"][0])
+    env.close()
+
+
+def test_checkpoints_are_loaded_safely(tmp_path):
+    bad = tmp_path / "broken.pt"
+    bad.write_bytes(b"not a checkpoint")
+    with pytest.raises(MademosError, match="not a readable mademos checkpoint"):
+        load(bad)
+    with pytest.raises(MademosError, match="no such checkpoint"):
+        load(tmp_path / "missing.pt")
+
+
+def test_a_failing_logger_never_stops_training(tmp_path, monkeypatch):
+    wandb = pytest.importorskip("wandb")
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("no network")
+
+    monkeypatch.setattr(wandb, "init", broken)
+    with pytest.warns(UserWarning, match="wandb logging switched off"):
+        trainer = Trainer(config("ppo", iterations=1, **{"runner.logger": "wandb"}), tmp_path / "r")
+    trainer.train()
+    trainer.close()
+    assert len(rows(tmp_path / "r")) == 1
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--algo", "sac"], "invalid choice: 'sac'"),
+        (["--env", "hexapod_flat"], "unknown env 'hexapod_flat'"),
+        (["--set", "ppo.learning_rate=-1e-3"], "learning_rate must be positive"),
+        (["--set", "ppo.lerning_rate=1e-3"], "unknown key 'lerning_rate'"),
+        (["--set", "env_config.sim.substeps=0"], "substeps"),
+    ],
+)
+def test_bad_configs_fail_clearly_before_any_work(args, message, tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        code = main(["train", "--run-dir", str(tmp_path / "r"), "--steps", "100", *args])
+        raise SystemExit(code)
+    assert exit_info.value.code == 2
+    assert message in capsys.readouterr().err
+    assert not (tmp_path / "r" / "checkpoints").exists()
+
+
+def test_resume_directory_from_another_env_is_refused(tmp_path, capsys):
+    run = tmp_path / "run"
+    trainer = Trainer(config("ppo", iterations=1), run)
+    trainer.train()
+    trainer.close()
+    assert main(["train", "--resume", str(run), "--env", "humanoid_flat"]) == 2
+    assert "is a quadruped_flat run" in capsys.readouterr().err
+
+
+def test_unknown_algorithm_in_resolve():
+    with pytest.raises(ConfigError, match="unknown algorithm 'sac'"):
+        train_config.resolve("sac", "quadruped_flat")
