@@ -9,5 +9,14 @@ if "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
 from mademos.errors import ConfigError, MademosError, UrdfError
 from mademos.robot import Motor, Robot
 
-__all__ = ["ConfigError", "MademosError", "Motor", "Robot", "UrdfError"]
+
+def load_run(run_dir, checkpoint="last"):
+    """Loads a training run: its config, `make_env(num_envs, **overrides)` and a deterministic
+    `policy(obs_dict) -> actions [N, motors]`. See `mademos.run.load_run`."""
+    from mademos.run import load_run as load  # imports torch: only when a run is loaded
+
+    return load(run_dir, checkpoint)
+
+
+__all__ = ["ConfigError", "MademosError", "Motor", "Robot", "UrdfError", "load_run"]
 __version__ = "0.1.0"

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 import torch
 
-from mademos import checkpoint
+from mademos import checkpoint as checkpoints
 from mademos.algos.actors import CentralizedActor
 from mademos.algos.ppo import ActorCritic
 from mademos.config import build
@@ -79,17 +79,17 @@ def checkpoint_path(run_dir: Path, name: str) -> Path:
     return candidate
 
 
-def load_run(run_dir: str | Path, checkpoint_name: str = "last") -> LoadedRun:
+def load_run(run_dir: str | Path, checkpoint: str = "last") -> LoadedRun:
     """Loads a run directory: its config, an env factory and a deterministic policy.
 
     Args:
         run_dir: the directory `mademos train` wrote.
-        checkpoint_name: `last`, an iteration number, or a checkpoint file name.
+        checkpoint: `last`, an iteration number, or a checkpoint file name.
     """
     run_dir = Path(run_dir)
     if not (run_dir / "config.yaml").is_file():
         raise MademosError(f"{run_dir}: not a mademos run directory (no config.yaml)")
-    payload = checkpoint.load(checkpoint_path(run_dir, checkpoint_name))
+    payload = checkpoints.load(checkpoint_path(run_dir, checkpoint))
     config = build(TrainConfig, payload["config"], where=f"{run_dir} checkpoint config")
 
     def env_factory(num_envs: int = 1, **overrides: Any) -> BatchedMultiAgentEnv:
