@@ -29,8 +29,6 @@ class Actor(nn.Module):
         log_std: [n] learned log standard deviation.
     """
 
-    action_mode = "global"
-
     def __init__(self, agents: Sequence[str], num_motors: int, init_std: float):
         super().__init__()
         self.agents, self.num_motors = list(agents), num_motors
@@ -107,12 +105,15 @@ class CentralizedActor(Actor):
         return dict.fromkeys(self.agents, share)
 
 
-class DemosActor(Actor):
-    """One MLP [256, 128, 64] per branch from its local observation to every motor.
+class BranchActor(Actor):
+    """Base of the per-branch actors: one MLP [256, 128, 64] per branch on its local
+    observation, all evaluated in one grouped pass.
 
-    Attributes:
-        mask: [branches, n] multiplies each branch's output; decoupling zeroes entries.
-        branch_motors: [branches, n] 1 where the motor belongs to the branch.
+    Args:
+        obs_index: agent -> indices of its local observation in the global one.
+        branch_motor_index: agent -> indices of its branch's motors.
+        obs_dim: D, the global observation size.
+        num_motors: n.
     """
 
     def __init__(
@@ -125,12 +126,32 @@ class DemosActor(Actor):
         init_std: float = 1.0,
     ):
         super().__init__(list(obs_index), num_motors, init_std)
-        self.branches = BranchNetworks(obs_index, obs_dim, hidden, [num_motors] * len(obs_index))
-        membership = torch.zeros(len(self.agents), num_motors)
-        for i, agent in enumerate(self.agents):
-            membership[i, list(branch_motor_index[agent])] = 1.0
+        self.branch_motor_lists = [list(branch_motor_index[a]) for a in self.agents]
+        self.branches = BranchNetworks(obs_index, obs_dim, hidden, self.output_sizes())
+
+    def output_sizes(self) -> list[int]:
+        """Each branch MLP's output size."""
+        raise NotImplementedError
+
+
+class DemosActor(BranchActor):
+    """DEMOS: each branch maps its local observation to every motor; the mean is the sum.
+
+    Attributes:
+        mask: [branches, n] multiplies each branch's output; decoupling zeroes entries.
+        branch_motors: [branches, n] 1 where the motor belongs to the branch.
+    """
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        membership = torch.zeros(len(self.agents), self.num_motors)
+        for i, motors in enumerate(self.branch_motor_lists):
+            membership[i, motors] = 1.0
         self.register_buffer("branch_motors", membership)
-        self.register_buffer("mask", torch.ones(len(self.agents), num_motors))
+        self.register_buffer("mask", torch.ones(len(self.agents), self.num_motors))
+
+    def output_sizes(self) -> list[int]:
+        return [self.num_motors] * len(self.agents)
 
     def branch_outputs(self, obs: torch.Tensor) -> torch.Tensor:
         """Masked outputs pi_i(o_i) [B, branches, n]."""
@@ -144,39 +165,31 @@ class DemosActor(Actor):
         return {agent: outputs[:, i] for i, agent in enumerate(self.agents)}
 
 
-class LocalActors(Actor):
-    """One MLP [256, 128, 64] per branch from its local observation to its own motors; a motor
-    shared by overlapping branches gets the sum of its owners' outputs (MAPPO)."""
+class LocalActors(BranchActor):
+    """MAPPO: each branch maps its local observation to its own motors; a motor shared by
+    overlapping branches gets the sum of its owners' outputs."""
 
-    action_mode = "local"
-
-    def __init__(
-        self,
-        obs_index: Mapping[str, Sequence[int]],
-        branch_motor_index: Mapping[str, Sequence[int]],
-        obs_dim: int,
-        num_motors: int,
-        hidden: Sequence[int] = (256, 128, 64),
-        init_std: float = 1.0,
-    ):
-        super().__init__(list(obs_index), num_motors, init_std)
-        motors = [list(branch_motor_index[a]) for a in self.agents]
-        self.sizes = [len(m) for m in motors]
-        self.branches = BranchNetworks(obs_index, obs_dim, hidden, self.sizes)
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
         # scatter target of every padded output: padding goes to an extra, dropped column
-        self.register_buffer("scatter", padded_index(motors, pad=num_motors), persistent=False)
+        self.register_buffer(
+            "scatter", padded_index(self.branch_motor_lists, pad=self.num_motors), persistent=False
+        )
+
+    def output_sizes(self) -> list[int]:
+        return [len(m) for m in self.branch_motor_lists]
 
     def agent_means(self, obs: torch.Tensor) -> dict[str, torch.Tensor]:
         outputs = self.branches(obs)
         return {
             agent: outputs[i, :, :size]
-            for i, (agent, size) in enumerate(zip(self.agents, self.sizes, strict=True))
+            for i, (agent, size) in enumerate(zip(self.agents, self.output_sizes(), strict=True))
         }
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         outputs = self.branches(obs)  # [g, B, max m]
-        mean = obs.new_zeros(obs.shape[0], self.num_motors + 1)
-        mean = mean.index_add(
-            1, self.scatter.reshape(-1), outputs.transpose(0, 1).reshape(obs.shape[0], -1)
+        flat = outputs.transpose(0, 1).reshape(obs.shape[0], -1)
+        mean = obs.new_zeros(obs.shape[0], self.num_motors + 1).index_add(
+            1, self.scatter.reshape(-1), flat
         )
         return mean[:, : self.num_motors]
