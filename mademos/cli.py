@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 import time
 import warnings
@@ -87,6 +88,7 @@ def train_command(args: argparse.Namespace) -> None:
             )
         resume = False
     trainer = Trainer(config, run_dir, resume=resume)
+    signal.signal(signal.SIGTERM, _interrupt)
     try:
         print(
             f"mademos: training {config.algo} on {config.env} with {config.runner.num_envs} robots "
@@ -94,9 +96,18 @@ def train_command(args: argparse.Namespace) -> None:
             file=sys.stderr,
         )
         trainer.train()
+    except KeyboardInterrupt:
+        print(
+            f"mademos: stopped; checkpoint saved, continue with --resume {run_dir}", file=sys.stderr
+        )
+        raise SystemExit(130) from None
     finally:
         trainer.close()
     print(run_dir)
+
+
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt
 
 
 def eval_command(args: argparse.Namespace) -> None:

@@ -171,6 +171,10 @@ class Trainer:
                     or self.iteration == self.iterations
                 ):
                     self.save()
+        except KeyboardInterrupt:
+            # stopped by the user or SIGTERM: keep the work done since the last checkpoint
+            self.save()
+            raise
         finally:
             bar.close()
             if self.wandb is not None:

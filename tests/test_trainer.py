@@ -207,3 +207,24 @@ def test_resume_directory_from_another_env_is_refused(tmp_path, capsys):
 def test_unknown_algorithm_in_resolve():
     with pytest.raises(ConfigError, match="unknown algorithm 'sac'"):
         train_config.resolve("sac", "quadruped_flat")
+
+
+def test_an_interrupted_run_keeps_a_resumable_checkpoint(tmp_path, monkeypatch):
+    run = tmp_path / "run"
+    trainer = Trainer(config("ppo", iterations=5, **{"runner.save_interval": 50}), run)
+    original = trainer.run_iteration
+
+    def interrupted():
+        if trainer.iteration == 2:
+            raise KeyboardInterrupt
+        return original()
+
+    monkeypatch.setattr(trainer, "run_iteration", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        trainer.train()
+    trainer.close()
+    assert load(run / "checkpoints" / "last.pt")["iteration"] == 2
+    resumed = Trainer(trainer.config, run, resume=True)
+    resumed.train()
+    resumed.close()
+    assert [r["iteration"] for r in rows(run)] == ["1", "2", "3", "4", "5"]
