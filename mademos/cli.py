@@ -126,6 +126,21 @@ def eval_command(args: argparse.Namespace) -> None:
     )
 
 
+def plot_command(args: argparse.Namespace) -> None:
+    """Learning curves of several runs on the same axes."""
+    from mademos.config import load_yaml
+    from mademos.plots import learning_curve, read_metrics
+
+    runs = {}
+    for run_dir in map(Path, args.runs):
+        if not (run_dir / "metrics.csv").is_file():
+            raise MademosError(f"{run_dir}: no metrics.csv (not a run directory?)")
+        saved = load_yaml(run_dir / "config.yaml")
+        runs[f"{saved.get('algo')} ({run_dir.name})"] = read_metrics(run_dir / "metrics.csv")
+    learning_curve(runs, Path(args.out), title=args.title)
+    print(args.out)
+
+
 def bench_command(args: argparse.Namespace) -> None:
     """Prints raw physics vs env step throughput per env and batch size."""
     from mademos import bench
@@ -185,6 +200,12 @@ def build_parser() -> argparse.ArgumentParser:
     evaluation.add_argument("--seed", type=int, default=1)
     evaluation.add_argument("--json", action="store_true")
     evaluation.set_defaults(run=eval_command)
+
+    plot = commands.add_parser("plot", help="learning curves of several runs on the same axes")
+    plot.add_argument("runs", nargs="+", help="run directories")
+    plot.add_argument("--out", default="learning_curves.png", help="image file to write")
+    plot.add_argument("--title", default="", help="figure title")
+    plot.set_defaults(run=plot_command)
 
     from mademos.bench import DEFAULT_ENVS, DEFAULT_SIZES
 

@@ -54,3 +54,8 @@ def test_bad_robot_exits_2_with_one_message(target, tmp_path):
     assert result.returncode == 2
     assert result.stderr.startswith("mademos: error:")
     assert "Traceback" not in result.stderr
+
+
+def test_plot_needs_run_directories(tmp_path, capsys):
+    assert main(["plot", str(tmp_path), "--out", str(tmp_path / "x.png")]) == 2
+    assert "no metrics.csv" in capsys.readouterr().err

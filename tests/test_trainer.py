@@ -78,6 +78,8 @@ def test_run_directory_contents(tmp_path):
     ):
         assert column in metrics[0], column
     assert "connection/FL_leg->FL_leg" not in metrics[0]
+    assert main(["plot", str(run), str(run), "--out", str(tmp_path / "curves.png")]) == 0
+    assert (tmp_path / "curves.png").stat().st_size > 0
 
 
 def test_resume_gives_the_same_next_iteration(tmp_path):
