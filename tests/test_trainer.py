@@ -230,3 +230,31 @@ def test_an_interrupted_run_keeps_a_resumable_checkpoint(tmp_path, monkeypatch):
     resumed.train()
     resumed.close()
     assert [r["iteration"] for r in rows(run)] == ["1", "2", "3", "4", "5"]
+
+
+def test_same_seed_same_run(tmp_path):
+    results = []
+    for name in ("a", "b"):
+        trainer = Trainer(config("demos", iterations=1), tmp_path / name)
+        row = trainer.run_iteration()
+        results.append({k: v for k, v in row.items() if k not in TIMING})
+        trainer.close()
+    assert results[0] == pytest.approx(results[1], nan_ok=True)
+
+
+def test_a_write_killed_midway_leaves_the_last_checkpoint_usable(tmp_path, monkeypatch):
+    run = tmp_path / "run"
+    trainer = Trainer(config("ppo", iterations=2), run)
+    trainer.run_iteration()
+    trainer.save()
+    trainer.run_iteration()
+
+    def dies_midway(obj, handle, *args, **kwargs):
+        handle.write(b"partial")
+        raise OSError("killed")
+
+    monkeypatch.setattr(torch, "save", dies_midway)
+    with pytest.raises(OSError, match="killed"):
+        trainer.save()
+    trainer.close()
+    assert load(run / "checkpoints" / "last.pt")["iteration"] == 1
