@@ -182,6 +182,7 @@ class LocomotionEnv:
             self.reset_robots(np.flatnonzero(diverged))
         self.episode_step += 1
         self._maybe_push()
+        self._maybe_resample_commands()
         quantities = self._quantities(targets)
         reward, terms = self.rewards.compute(quantities)
         fell = self._fallen(quantities)
@@ -262,6 +263,15 @@ class LocomotionEnv:
             ],
             axis=1,
         )
+
+    def _maybe_resample_commands(self) -> None:
+        c = self.config.commands
+        if not c.random:
+            return
+        interval = max(1, round(c.resample_s / self.dt))
+        due = np.flatnonzero(self.episode_step % interval == 0)
+        if len(due):
+            self.command[due] = self._sample_commands(len(due))
 
     def _maybe_push(self) -> None:
         dr = self.config.domain_rand

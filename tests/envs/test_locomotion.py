@@ -250,3 +250,16 @@ def test_any_urdf_on_the_terrain_env(write_urdf):
     assert obs.shape == (3, 5 + 3 * 2)
     env.step(zeros(env))
     env.close()
+
+
+def test_random_commands_are_resampled_on_schedule():
+    env = make("quadruped_flat", num_envs=8, seed=0, commands={"random": True, "resample_s": 0.04})
+    env.reset(seed=0)
+    first = env.command.copy()
+    env.step(zeros(env))
+    np.testing.assert_array_equal(env.command, first)  # 1 step: not yet due
+    env.step(zeros(env))
+    assert not np.allclose(env.command, first)  # 2 steps = 0.04 s: resampled
+    low, high = env.config.commands.vx_range
+    assert ((env.command[:, 0] >= low) & (env.command[:, 0] <= high)).all()
+    env.close()
