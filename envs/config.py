@@ -5,31 +5,23 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from mademos.envs.builder import BuilderConfig
 from mademos.envs.terrain import TerrainConfig
 
 
 @dataclass
-class SimConfig:
-    """Physics. The policy runs at 1 / (timestep * substeps) = 50 Hz by default (paper).
+class SimConfig(BuilderConfig):
+    """Physics: the model builder's settings (PD gains kp=40, kd=1 as in the paper, timestep,
+    armature, friction, self-collision) plus how the batch is stepped. The policy runs at
+    1 / (timestep * substeps) = 50 Hz by default (paper).
 
     Attributes:
-        timestep: physics step [s].
         substeps: physics steps per control step.
         nthread: worker threads stepping the batch.
-        kp, kd: position-actuator PD gains (paper: 40 and 1).
-        armature: rotor inertia added to each motor joint [kg m^2].
-        friction: nominal ground and robot friction.
-        self_collision: robot links collide with each other.
     """
 
-    timestep: float = 0.005
     substeps: int = 4
     nthread: int = 2
-    kp: float = 40.0
-    kd: float = 1.0
-    armature: float = 0.01
-    friction: float = 1.0
-    self_collision: bool = False
 
     def __post_init__(self):
         if self.timestep <= 0 or self.substeps < 1 or self.nthread < 1:

@@ -14,7 +14,7 @@ from typing import Any, ClassVar
 import gymnasium as gym
 import numpy as np
 
-from mademos.envs.builder import STUCK_PREFIX, BuilderConfig, add_plane, build_model
+from mademos.envs.builder import STUCK_PREFIX, add_plane, build_model
 from mademos.envs.config import EnvConfig
 from mademos.envs.curriculum import Curriculum
 from mademos.envs.gait import ReferenceGait
@@ -57,16 +57,8 @@ class LocomotionEnv:
         self.max_episode_steps = round(config.episode_length_s / self.dt)
         self.rng = np.random.default_rng(seed)
         self.terrain = Terrain(config.terrain) if config.terrain is not None else None
-        builder = BuilderConfig(
-            kp=config.sim.kp,
-            kd=config.sim.kd,
-            timestep=config.sim.timestep,
-            armature=config.sim.armature,
-            friction=config.sim.friction,
-            self_collision=config.sim.self_collision,
-        )
         ground = self.terrain.add_to_spec if self.terrain is not None else add_plane
-        self.model = build_model(self.robot, builder, ground)
+        self.model = build_model(self.robot, config.sim, ground)
         self._setup_model_views()
         self.sim = BatchedSim(
             self.model,
