@@ -42,10 +42,6 @@ class Actor(nn.Module):
         """Per-agent means in the agents' action spaces; combined by the env they give forward()."""
         raise NotImplementedError
 
-    def distribution(self, obs: torch.Tensor) -> torch.distributions.Normal:
-        mean = self(obs)
-        return torch.distributions.Normal(mean, self.log_std.exp().expand_as(mean))
-
 
 def padded_index(indices: Sequence[Sequence[int]], pad: int) -> torch.Tensor:
     """[g, max len] index rows, short rows filled with `pad`."""

@@ -114,7 +114,8 @@ class Robot:
         assets = resources.files("mademos.envs") / "assets"
         pose = yaml.safe_load((assets / f"{name}.yaml").read_text())
         settings = {k: pose[k] for k in ("default_angles", "base_height", "feet") if k in pose}
-        return cls(Path(str(assets / f"{name}.urdf")), name=name, **{**settings, **options})
+        given = {k: v for k, v in options.items() if v is not None}
+        return cls(Path(str(assets / f"{name}.urdf")), name=name, **{**settings, **given})
 
     @classmethod
     def resolve(cls, name_or_path: str | Path, **options) -> Robot:
@@ -142,18 +143,12 @@ class Robot:
         """Indices [len(branch)] into `motors` of a branch's motors."""
         return np.array([self.motors.index(m) for m in self.branches[branch]], dtype=np.int64)
 
-    @cached_property
-    def leaf_links(self) -> tuple[str, ...]:
-        """Links with no child joint, in depth-first order (feet, hands, sensor frames)."""
-        return tuple(leaf for leaf, _ in division.root_to_leaf_paths(self.root, self.child_joints))
-
     def branch_leaf(self, branch: str) -> str:
-        """The leaf link at the end of a branch's last motor's subtree, furthest along the path."""
-        last = self.branches[branch][-1]
-        for leaf, joints in division.root_to_leaf_paths(self.root, self.child_joints):
-            if last in joints:
-                return leaf
-        raise KeyError(branch)
+        """The leaf link whose root path holds the most of the branch's motors (its end)."""
+        motors = set(self.branches[branch])
+        paths = division.root_to_leaf_paths(self.root, self.child_joints)
+        leaf, _ = max(paths, key=lambda path: len(motors.intersection(path[1])))
+        return leaf
 
     def tree_lines(self) -> list[str]:
         """The kinematic tree as indented text lines, one link per line."""

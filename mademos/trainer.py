@@ -19,7 +19,7 @@ from tqdm import tqdm
 
 from mademos import checkpoint
 from mademos.algos.actors import DemosActor
-from mademos.algos.demos import connection_strength, relative_strength
+from mademos.algos.demos import connection_strength, motor_strength, relative_strength
 from mademos.algos.ppo import PPO
 from mademos.algos.storage import RolloutStorage
 from mademos.config import to_dict
@@ -285,23 +285,42 @@ class Trainer:
             sums[name] = sums.get(name, 0.0) + float(value)
 
     def connections(self) -> dict[str, float]:
-        """DEMOS: C_ij / C_jj on this iteration's rollout batch, one column per ordered pair."""
+        """DEMOS, on this iteration's rollout batch: C_ij (`strength/i->j`), C_ij / C_jj
+        (`connection/i->j`, i != j) and, for motors on several branches, S_im
+        (`motor_strength/i->m`)."""
         actor = self.policy.actor
         if not isinstance(actor, DemosActor):
             return {}
         obs = self.storage.obs.reshape(-1, self.storage.obs.shape[-1])
         with torch.no_grad():
-            strength = connection_strength(
-                actor.branch_outputs(obs), actor.branch_motors, self.config.ppo.demos_p
-            )
+            outputs = actor.branch_outputs(obs)
+            strength = connection_strength(outputs, actor.branch_motors, self.config.ppo.demos_p)
             relative = relative_strength(strength).cpu().numpy()
-        agents = actor.agents
-        return {
-            connection_column(a, b): float(relative[i, j])
+            motors = motor_strength(outputs).cpu().numpy()
+        strength = strength.cpu().numpy()
+        agents, names = actor.agents, self.env.robot.motors
+        shared = np.flatnonzero(actor.branch_motors.sum(dim=0).cpu().numpy() > 1)
+        row = {
+            f"strength/{a}->{b}": float(strength[i, j])
             for i, a in enumerate(agents)
             for j, b in enumerate(agents)
-            if i != j
         }
+        row.update(
+            {
+                connection_column(a, b): float(relative[i, j])
+                for i, a in enumerate(agents)
+                for j, b in enumerate(agents)
+                if i != j
+            }
+        )
+        row.update(
+            {
+                f"motor_strength/{a}->{names[m]}": float(motors[i, m])
+                for i, a in enumerate(agents)
+                for m in shared
+            }
+        )
+        return row
 
     # -- checkpoints ---------------------------------------------------------------------------
 

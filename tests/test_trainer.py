@@ -258,3 +258,38 @@ def test_a_write_killed_midway_leaves_the_last_checkpoint_usable(tmp_path, monke
         trainer.save()
     trainer.close()
     assert load(run / "checkpoints" / "last.pt")["iteration"] == 1
+
+
+def test_demos_logs_motor_strength_for_motors_on_several_branches(tmp_path):
+    # the humanoid's legs both start at the pelvis; make the hip yaws shared by both legs
+    branches = {
+        "left_arm": ["left_shoulder_pitch", "left_shoulder_roll", "left_elbow"],
+        "right_arm": ["right_shoulder_pitch", "right_shoulder_roll", "right_elbow"],
+        "left_leg": [
+            "left_hip_yaw",
+            "right_hip_yaw",
+            "left_hip_roll",
+            "left_hip_pitch",
+            "left_knee",
+            "left_ankle_pitch",
+        ],
+        "right_leg": [
+            "right_hip_yaw",
+            "left_hip_yaw",
+            "right_hip_roll",
+            "right_hip_pitch",
+            "right_knee",
+            "right_ankle_pitch",
+        ],
+    }
+    flags = {"runner.num_envs": 8, "runner.total_steps": 24 * 8, "runner.progress": False}
+    cfg = train_config.resolve(
+        "demos", "humanoid_flat", flags=flags, assignments={"env_config.branches": branches}
+    )
+    trainer = Trainer(cfg, tmp_path / "run")
+    row = trainer.run_iteration()
+    trainer.close()
+    assert row["strength/left_leg->left_leg"] > 0
+    assert "motor_strength/left_leg->right_hip_yaw" in row
+    assert "motor_strength/left_arm->left_hip_yaw" in row
+    assert not any(k.endswith("->left_knee") and k.startswith("motor_strength") for k in row)
