@@ -12,6 +12,7 @@ import torch
 from mademos import ConfigError, MademosError, train_config
 from mademos.checkpoint import load
 from mademos.cli import main
+from mademos.config import build, load_yaml
 from mademos.run import load_run
 from mademos.trainer import Trainer
 
@@ -293,3 +294,40 @@ def test_demos_logs_motor_strength_for_motors_on_several_branches(tmp_path):
     assert "motor_strength/left_leg->right_hip_yaw" in row
     assert "motor_strength/left_arm->left_hip_yaw" in row
     assert not any(k.endswith("->left_knee") and k.startswith("motor_strength") for k in row)
+
+
+def test_config_file_overrides_and_is_checked(tmp_path, capsys):
+    good = tmp_path / "fast.yaml"
+    good.write_text("runner:\n  num_envs: 8\nppo:\n  epochs: 2\n")
+    cfg = train_config.resolve("ppo", "quadruped_flat", config_path=good)
+    assert cfg.runner.num_envs == 8 and cfg.ppo.epochs == 2
+    assert cfg.ppo.minibatches == 4 and cfg.actor_hidden == [512, 256, 128]  # defaults stay
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("runner: [1, 2\n")
+    assert main(["train", "--config", str(bad), "--run-dir", str(tmp_path / "r")]) == 2
+    assert f"{bad}: invalid YAML" in capsys.readouterr().err
+
+
+def test_cli_trains_and_writes_a_run_directory(tmp_path, capsys):
+    run = tmp_path / "run"
+    args = [
+        "train",
+        "--algo",
+        "mappo",
+        "--env",
+        "quadruped_flat",
+        "--num-envs",
+        "8",
+        "--steps",
+        "192",
+        "--seed",
+        "3",
+        "--run-dir",
+        str(run),
+    ]
+    assert main(args) == 0
+    assert capsys.readouterr().out.strip() == str(run)
+    saved = build(train_config.TrainConfig, load_yaml(run / "config.yaml"), "saved")
+    assert (saved.algo, saved.runner.seed, saved.runner.num_envs) == ("mappo", 3, 8)
+    assert main(args) == 2  # the directory is taken: resume it instead
+    assert "--resume" in capsys.readouterr().err
