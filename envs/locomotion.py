@@ -25,6 +25,9 @@ from mademos.envs.terrain import Terrain
 from mademos.errors import ConfigError
 from mademos.robot import Robot
 
+Index = np.ndarray | slice  # robots to work on: indices [K] or a slice
+ALL = slice(None)
+
 
 class LocomotionEnv:
     """A batch of robots following a velocity target.
@@ -96,6 +99,7 @@ class LocomotionEnv:
         self.stuck_angle = np.zeros(n)  # ... and at which angle
         self.obs = np.zeros((num_envs, self.layout.global_dim), dtype=np.float32)
         self._randomized = False  # variants are drawn at the first reset (or a seeded one)
+        self._no_levels = np.zeros(num_envs)  # terrain level in the state without a curriculum
 
     # -- set-up ------------------------------------------------------------------------------
 
@@ -189,21 +193,20 @@ class LocomotionEnv:
             "diverged": int(np.count_nonzero(diverged)),
             "episode_length": self.episode_step.copy(),
         }
-        obs = self._observe(quantities)
+        obs = self.obs = self._observe(quantities)
         if np.count_nonzero(done):
             ids = np.flatnonzero(done)
             info["final_obs"] = obs[ids].copy()
-            info["final_state"] = self.state()[ids]
+            info["final_state"] = self.state(ids)
             info["done_ids"] = ids
             if self.curriculum is not None:
                 self.curriculum.update(
                     ids, self._walked(ids), self.command[ids, 0] * self.config.episode_length_s
                 )
             self.reset_robots(ids)
-            obs[ids] = self._observe()[ids]
+            obs[ids] = self._observe(ids=ids)
         if self.curriculum is not None:
             info["terrain_level"] = self.curriculum.levels.astype(np.float64)
-        self.obs = obs
         return obs.copy(), reward, terminated, truncated, info
 
     def close(self) -> None:
@@ -278,16 +281,19 @@ class LocomotionEnv:
 
     # -- per-step quantities -----------------------------------------------------------------
 
-    def _base(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """(position [N, 3], rotation base->world [N, 3, 3], lin vel [N, 3] and ang vel [N, 3]
-        in the base frame)."""
-        qpos, qvel = self.sim.view("qpos"), self.sim.view("qvel")
+    def _base(self, ids: Index = ALL) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(position [K, 3], rotation base->world [K, 3, 3], lin vel [K, 3] and ang vel [K, 3]
+        in the base frame) of robots `ids`."""
+        qpos, qvel = self.sim.view("qpos", ids), self.sim.view("qvel", ids)
         rotation = quat_to_matrix(qpos[:, 3:7])
         lin_vel = np.matmul(qvel[:, None, 0:3], rotation)[:, 0]  # free joint: world linear
         return qpos[:, :3], rotation, lin_vel, qvel[:, 3:6]  # free joint: local angular
 
-    def _joints(self) -> tuple[np.ndarray, np.ndarray]:
-        return self.sim.view("qpos")[:, self.qpos_ids], self.sim.view("qvel")[:, self.qvel_ids]
+    def _joints(self, ids: Index = ALL) -> tuple[np.ndarray, np.ndarray]:
+        return (
+            self.sim.view("qpos", ids)[:, self.qpos_ids],
+            self.sim.view("qvel", ids)[:, self.qvel_ids],
+        )
 
     def _quantities(self, targets: np.ndarray) -> StepQuantities:
         _, rotation, lin_vel, ang_vel = self._base()
@@ -321,22 +327,23 @@ class LocomotionEnv:
         touched = np.count_nonzero(self.sim.sensordata[:, self.terminal_sensors] > 0, axis=1) > 0
         return tilted | low | touched
 
-    def base_height(self) -> np.ndarray:
-        """Base height above the terrain under it [N] (m)."""
-        position = self.sim.view("qpos")[:, :3]
+    def base_height(self, ids: Index = ALL) -> np.ndarray:
+        """Base height above the terrain under it [K] (m) of robots `ids`."""
+        position = self.sim.view("qpos", ids)[:, :3]
         ground = self.terrain.height_at(position[:, :2]) if self.terrain is not None else 0.0
         return position[:, 2] - ground
 
     def _walked(self, ids: np.ndarray) -> np.ndarray:
         return np.linalg.norm(self.sim.view("qpos", ids)[:, :2] - self.origins[ids, :2], axis=1)
 
-    def _observe(self, s: StepQuantities | None = None) -> np.ndarray:
-        """Global observations [N, D] of the current state (noise from motor_noise applied)."""
+    def _observe(self, s: StepQuantities | None = None, ids: Index = ALL) -> np.ndarray:
+        """Global observations [K, D] of robots `ids` (all, when computed from this step's
+        quantities `s`), with the noise of motor_noise applied."""
         if s is None:
-            _, rotation, _, _ = self._base()
+            _, rotation, _, _ = self._base(ids)
             gravity = -rotation[:, 2, :]
-            phase = self.gait.clock(self.episode_step * self.dt)
-            q, qd = self._joints()
+            phase = self.gait.clock(self.episode_step[ids] * self.dt)
+            q, qd = self._joints(ids)
         else:
             gravity, phase, q, qd = s.gravity, s.phase, s.q, s.qd
         if self.obs_noise.any():
@@ -347,32 +354,28 @@ class LocomotionEnv:
             "clock": ReferenceGait.clock_observation(phase),
             "joint_pos": q - self.default_pose,
             "joint_vel": qd * self.config.dof_vel_scale,
-            "last_action": self.actions,
+            "last_action": self.actions[ids],
         }
         if "command" in self.layout.slices:
-            groups["command"] = self.command
+            groups["command"] = self.command[ids]
         return self.layout.assemble(groups)
 
-    def state(self) -> np.ndarray:
-        """Privileged state [N, state_dim] float32 for centralized critics: the global obs, base
-        linear and angular velocity (base frame), height above terrain, foot contacts, command,
-        terrain level."""
-        _, _, lin_vel, ang_vel = self._base()
-        level = (
-            self.curriculum.levels[:, None]
-            if self.curriculum is not None
-            else np.zeros((self.num_envs, 1))
-        )
-        contacts = (self.sim.sensordata[:, self.foot_sensors] > 0).astype(np.float64)
+    def state(self, ids: Index = ALL) -> np.ndarray:
+        """Privileged state [K, state_dim] float32 of robots `ids` for centralized critics: the
+        global obs, base linear and angular velocity (base frame), height above terrain, foot
+        contacts, command, terrain level."""
+        _, _, lin_vel, ang_vel = self._base(ids)
+        levels = self.curriculum.levels if self.curriculum is not None else self._no_levels
+        contacts = (self.sim.sensordata[ids][:, self.foot_sensors] > 0).astype(np.float64)
         return np.concatenate(
             [
-                self.obs,
+                self.obs[ids],
                 lin_vel,
                 ang_vel,
-                self.base_height()[:, None],
+                self.base_height(ids)[:, None],
                 contacts,
-                self.command,
-                level,
+                self.command[ids],
+                levels[ids, None],
             ],
             axis=1,
         ).astype(np.float32)

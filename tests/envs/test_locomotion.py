@@ -94,6 +94,9 @@ def test_timeout_truncates_and_autoresets_with_final_obs():
     assert truncated.all() and not terminated.any()
     assert info["final_obs"].shape == (2, 41) and list(info["done_ids"]) == [0, 1]
     assert info["final_state"].shape == (2, env.state_dim)
+    # the final state describes the same last step as the final observation
+    np.testing.assert_array_equal(info["final_state"][:, :41], info["final_obs"])
+    np.testing.assert_array_equal(env.state()[:, :41], obs)  # and the state follows the reset
     assert (env.episode_step == 0).all()
     np.testing.assert_allclose(obs[:, 3:5], [[0.0, 1.0]] * 2, atol=1e-6)  # new episode's clock
     env.close()
