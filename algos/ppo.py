@@ -36,6 +36,8 @@ class PPOConfig:
         init_std: initial action standard deviation.
         demos_lambda: weight of the decentralization objective J_de (demos only).
         demos_p: the p of its L-p norm.
+        bfloat16: run the networks' matrix products in bfloat16 (parameters, losses and the
+            optimizer stay float32); about 2x faster updates on CPUs with AMX and on GPUs.
     """
 
     steps_per_env: int = 24
@@ -53,6 +55,7 @@ class PPOConfig:
     init_std: float = 1.0
     demos_lambda: float = 0.01
     demos_p: float = 2.0
+    bfloat16: bool = False
 
     def __post_init__(self):
         if self.learning_rate <= 0:
@@ -94,6 +97,11 @@ def gaussian_kl(
         - 0.5
     )
     return kl.sum(dim=-1).mean()
+
+
+def network_precision(device: torch.device, bfloat16: bool):
+    """Autocast context: linear layers in bfloat16 when asked, everything else float32."""
+    return torch.autocast(device.type, dtype=torch.bfloat16, enabled=bfloat16)
 
 
 def adapt_learning_rate(lr: float, kl: float, desired: float) -> float:
@@ -150,8 +158,8 @@ class PPO:
         """Every loss term of one minibatch (normalized obs and states) as scalars."""
         c, actor = self.config, self.policy.actor
         demos = isinstance(actor, DemosActor) and c.demos_lambda > 0
-        outputs = actor.branch_outputs(batch["obs"]) if demos else None
-        mean = outputs.sum(dim=1) if outputs is not None else actor(batch["obs"])
+        outputs = actor.branch_outputs(batch["obs"]).float() if demos else None
+        mean = outputs.sum(dim=1) if outputs is not None else actor(batch["obs"]).float()
         std = actor.log_std.exp().expand_as(mean)
         distribution = torch.distributions.Normal(mean, std)
         log_probs = distribution.log_prob(batch["actions"]).sum(dim=-1)
@@ -160,7 +168,10 @@ class PPO:
         terms = {
             "surrogate": surrogate_loss(log_probs, batch["log_probs"], advantages, c.clip),
             "value": value_loss(
-                self.policy.critic(batch["states"]), batch["values"], batch["returns"], c.clip
+                self.policy.critic(batch["states"]).float(),
+                batch["values"],
+                batch["returns"],
+                c.clip,
             ),
             "entropy": distribution.entropy().sum(dim=-1).mean(),
         }
@@ -186,8 +197,10 @@ class PPO:
         c = self.config
         sums: dict[str, float] = {}
         count = 0
+        device = next(self.policy.parameters()).device
         for batch in storage.minibatches(c.minibatches, c.epochs, generator):
-            terms = self.losses(batch)
+            with network_precision(device, c.bfloat16):
+                terms = self.losses(batch)
             if c.desired_kl > 0:
                 self.learning_rate = adapt_learning_rate(
                     self.learning_rate, float(terms["kl"]), c.desired_kl

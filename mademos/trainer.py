@@ -20,7 +20,7 @@ from tqdm import tqdm
 from mademos import checkpoint
 from mademos.algos.actors import DemosActor
 from mademos.algos.demos import connection_strength, motor_strength, relative_strength
-from mademos.algos.ppo import PPO
+from mademos.algos.ppo import PPO, network_precision
 from mademos.algos.storage import RolloutStorage
 from mademos.config import to_dict
 from mademos.envs.multiagent import BatchedMultiAgentEnv
@@ -217,13 +217,14 @@ class Trainer:
             with torch.no_grad():
                 policy.update_normalizers(obs, state)
                 obs_n, state_n = policy.normalize(obs, state)
-                agent_means = policy.actor.agent_means(obs_n)
+                with network_precision(self.device, ppo.bfloat16):
+                    agent_means = {a: m.float() for a, m in policy.actor.agent_means(obs_n).items()}
+                    value = policy.critic(state_n).float()
                 mean = self.splitter.combine(agent_means)
                 std = policy.actor.log_std.exp().expand_as(mean)
                 distribution = torch.distributions.Normal(mean, std)
                 action = distribution.sample()
                 log_prob = distribution.log_prob(action).sum(dim=-1)
-                value = policy.critic(state_n)
             observations, rewards, terminations, truncations, infos = env.step(
                 self.splitter.split(action, mean, agent_means)
             )

@@ -331,3 +331,15 @@ def test_cli_trains_and_writes_a_run_directory(tmp_path, capsys):
     assert (saved.algo, saved.runner.seed, saved.runner.num_envs) == ("mappo", 3, 8)
     assert main(args) == 2  # the directory is taken: resume it instead
     assert "--resume" in capsys.readouterr().err
+
+
+def test_bfloat16_networks_train_with_float32_losses(tmp_path):
+    trainer = Trainer(config("demos", iterations=2, **{"ppo.bfloat16": True}), tmp_path / "run")
+    before = [p.detach().clone() for p in trainer.policy.parameters()]
+    rows_ = [trainer.run_iteration() for _ in range(2)]
+    trainer.close()
+    assert all(np.isfinite(r["loss/surrogate"]) and np.isfinite(r["loss/value"]) for r in rows_)
+    assert all(p.dtype == torch.float32 for p in trainer.policy.parameters())
+    assert any(
+        not torch.equal(a, b) for a, b in zip(before, trainer.policy.parameters(), strict=True)
+    )
