@@ -22,6 +22,18 @@ ActionMode = Literal["global", "local"]
 ACTION_MODES = ("global", "local")
 
 
+def merge_observations(
+    observations: Mapping[str, np.ndarray], index: Mapping[str, np.ndarray], dim: int
+) -> np.ndarray:
+    """The union [N, dim] of the agents' observations {agent: [N, d_i]}, each written at its
+    `index` in the global observation (overlapping entries agree)."""
+    first = next(iter(observations.values()))
+    merged = np.empty((first.shape[0], dim), dtype=first.dtype)
+    for agent, where in index.items():
+        merged[:, where] = observations[agent]
+    return merged
+
+
 class BranchActions:
     """How per-agent actions combine into the robot's action.
 
@@ -118,13 +130,9 @@ class BatchedMultiAgentEnv:
         return {agent: obs[:, index] for agent, index in self.observation_index.items()}
 
     def merge(self, observations: Mapping[str, np.ndarray]) -> np.ndarray:
-        """The global observation [N, D]: the union of the agents' observations {agent: [N, d_i]}
-        in motor order (what a centralized actor sees)."""
-        first = next(iter(observations.values()))
-        merged = np.empty((first.shape[0], self.env.layout.global_dim), dtype=first.dtype)
-        for agent, index in self.observation_index.items():
-            merged[:, index] = observations[agent]
-        return merged
+        """The global observation [N, D] (what a centralized actor sees); see
+        `merge_observations`."""
+        return merge_observations(observations, self.observation_index, self.env.layout.global_dim)
 
     def reset(self, seed: int | None = None, options: dict | None = None):
         """Returns ({agent: obs [N, d_i]}, {agent: info})."""

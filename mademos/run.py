@@ -14,7 +14,7 @@ from mademos import checkpoint as checkpoints
 from mademos.algos.actors import CentralizedActor
 from mademos.algos.ppo import ActorCritic
 from mademos.config import build
-from mademos.envs.multiagent import BatchedMultiAgentEnv
+from mademos.envs.multiagent import BatchedMultiAgentEnv, merge_observations
 from mademos.errors import MademosError
 from mademos.policies import make_policy
 from mademos.train_config import TrainConfig
@@ -104,12 +104,10 @@ def load_run(run_dir: str | Path, checkpoint: str = "last") -> LoadedRun:
     obs_dim = actor_critic.obs_normalizer.mean.shape[0]
 
     def policy(observations: Mapping[str, np.ndarray]) -> np.ndarray:
-        first = next(iter(observations.values()))
-        merged = np.empty((first.shape[0], obs_dim), np.float32)
-        for agent, index in observation_index.items():
-            merged[:, index] = observations[agent]
+        merged = merge_observations(observations, observation_index, obs_dim)
         with torch.no_grad():
-            mean = actor_critic.actor(actor_critic.obs_normalizer(torch.as_tensor(merged)))
+            obs = torch.as_tensor(merged, dtype=torch.float32)
+            mean = actor_critic.actor(actor_critic.obs_normalizer(obs))
         return mean.numpy().astype(np.float64)
 
     info = {"iteration": int(payload["iteration"]), "env_steps": int(payload["env_steps"])}

@@ -28,6 +28,14 @@ def config(algo, num_envs=16, iterations=2, **assignments):
     )
 
 
+def trained_run(run_dir, algo):
+    """A finished one-iteration run of `algo` in `run_dir`."""
+    trainer = Trainer(config(algo, iterations=1), run_dir)
+    trainer.train()
+    trainer.close()
+    return run_dir
+
+
 def rows(run_dir):
     with open(run_dir / "metrics.csv", newline="") as handle:
         return list(csv.DictReader(handle))
@@ -121,10 +129,7 @@ def test_resume_drops_metrics_written_after_the_checkpoint(tmp_path):
 
 
 def test_load_run_gives_a_deterministic_masked_policy(tmp_path):
-    run = tmp_path / "run"
-    trainer = Trainer(config("demos", iterations=1), run)
-    trainer.train()
-    trainer.close()
+    run = trained_run(tmp_path / "run", "demos")
     loaded = load_run(run)
     assert loaded.config.algo == "demos" and loaded.checkpoint["iteration"] == 1
     env = loaded.make_env(3)
@@ -138,10 +143,7 @@ def test_load_run_gives_a_deterministic_masked_policy(tmp_path):
 
 
 def test_exported_agent_policy_uses_only_its_own_observation(tmp_path):
-    run = tmp_path / "run"
-    trainer = Trainer(config("mappo", iterations=1), run)
-    trainer.train()
-    trainer.close()
+    run = trained_run(tmp_path / "run", "mappo")
     loaded = load_run(run)
     policy = loaded.agent_policy()
     env = loaded.make_env(2)
@@ -199,10 +201,7 @@ def test_bad_configs_fail_clearly_before_any_work(args, message, tmp_path, capsy
 
 
 def test_resume_directory_from_another_env_is_refused(tmp_path, capsys):
-    run = tmp_path / "run"
-    trainer = Trainer(config("ppo", iterations=1), run)
-    trainer.train()
-    trainer.close()
+    run = trained_run(tmp_path / "run", "ppo")
     assert main(["train", "--resume", str(run), "--env", "humanoid_flat"]) == 2
     assert "is a quadruped_flat run" in capsys.readouterr().err
 
