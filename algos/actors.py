@@ -185,7 +185,7 @@ class LocalActors(BranchActor):
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         outputs = self.branches(obs)  # [g, B, max m]
         flat = outputs.transpose(0, 1).reshape(obs.shape[0], -1)
-        mean = obs.new_zeros(obs.shape[0], self.num_motors + 1).index_add(
+        mean = flat.new_zeros(obs.shape[0], self.num_motors + 1).index_add(
             1, self.scatter.reshape(-1), flat
         )
         return mean[:, : self.num_motors]

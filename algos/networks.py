@@ -9,6 +9,38 @@ import torch
 from torch import nn
 
 
+class _CompiledELU(torch.autograd.Function):
+    """ELU written for the compiler: exp instead of expm1, and the backward from the output
+    (dELU/dx = y + 1 where x <= 0), so the backward needs no exp and no saved input."""
+
+    @staticmethod
+    def forward(ctx, x: torch.Tensor) -> torch.Tensor:
+        y = torch.where(x > 0, x, torch.exp(x) - 1)
+        ctx.save_for_backward(y)
+        return y
+
+    @staticmethod
+    def backward(ctx, grad: torch.Tensor) -> torch.Tensor:
+        (y,) = ctx.saved_tensors
+        return torch.where(y > 0, grad, grad * (y + 1))
+
+
+def elu(x: torch.Tensor) -> torch.Tensor:
+    """ELU (alpha 1). Eager mode uses PyTorch's kernel; under torch.compile the fused form
+    above, which made compiled updates 20-30% faster on CPU (docs/BENCHMARKS.md). In eager
+    mode that form is slower: each of its ops is a separate pass over memory."""
+    if torch.compiler.is_compiling():
+        return _CompiledELU.apply(x)
+    return nn.functional.elu(x)
+
+
+class ELU(nn.Module):
+    """`elu` as a layer."""
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return elu(x)
+
+
 def mlp(
     inputs: int, hidden: Sequence[int], outputs: int, output_gain: float = 1.0
 ) -> nn.Sequential:
@@ -19,7 +51,7 @@ def mlp(
         linear = nn.Linear(a, b)
         nn.init.orthogonal_(linear.weight, gain=2**0.5)
         nn.init.zeros_(linear.bias)
-        layers += [linear, nn.ELU()]
+        layers += [linear, ELU()]
     last = nn.Linear(sizes[-1], outputs)
     nn.init.orthogonal_(last.weight, gain=output_gain)
     nn.init.zeros_(last.bias)
@@ -70,5 +102,5 @@ class GroupedMLP(nn.Module):
         for k, (weight, bias) in enumerate(zip(self.weights, self.biases, strict=True)):
             x = torch.baddbmm(bias, x, weight)
             if k < last:
-                x = nn.functional.elu(x)
+                x = elu(x)
         return x

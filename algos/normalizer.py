@@ -28,7 +28,7 @@ class RunningNormalizer(nn.Module):
         batch = x.shape[0]
         if batch == 0:
             return
-        mean, var = x.mean(dim=0), x.var(dim=0, unbiased=False)
+        var, mean = torch.var_mean(x, dim=0, unbiased=False)
         total = self.count + batch
         delta = mean - self.mean
         ratio = float(batch / total)

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import torch
 from torch import nn
 
+from mademos.algos.acceleration import Compiled, network_precision
 from mademos.algos.actors import Actor, DemosActor
 from mademos.algos.critic import Critic
 from mademos.algos.demos import decentralization_loss
@@ -36,8 +37,6 @@ class PPOConfig:
         init_std: initial action standard deviation.
         demos_lambda: weight of the decentralization objective J_de (demos only).
         demos_p: the p of its L-p norm.
-        bfloat16: run the networks' matrix products in bfloat16 (parameters, losses and the
-            optimizer stay float32); about 2x faster updates on CPUs with AMX and on GPUs.
     """
 
     steps_per_env: int = 24
@@ -55,7 +54,6 @@ class PPOConfig:
     init_std: float = 1.0
     demos_lambda: float = 0.01
     demos_p: float = 2.0
-    bfloat16: bool = False
 
     def __post_init__(self):
         if self.learning_rate <= 0:
@@ -99,11 +97,6 @@ def gaussian_kl(
     return kl.sum(dim=-1).mean()
 
 
-def network_precision(device: torch.device, bfloat16: bool):
-    """Autocast context: linear layers in bfloat16 when asked, everything else float32."""
-    return torch.autocast(device.type, dtype=torch.bfloat16, enabled=bfloat16)
-
-
 def adapt_learning_rate(lr: float, kl: float, desired: float) -> float:
     """rsl_rl's schedule: shrink by 1.5 when the KL is over twice the target, grow by 1.5 when
     under half of it, within [1e-5, 1e-2]."""
@@ -145,14 +138,33 @@ class PPO:
     Args:
         policy: the actor-critic being trained.
         config: hyperparameters.
+        bfloat16: run the networks' matrix products in bfloat16 (parameters, losses and the
+            optimizer stay float32).
+        compile: compute the losses (and their backward) with torch.compile.
     """
 
-    def __init__(self, policy: ActorCritic, config: PPOConfig):
-        self.policy, self.config = policy, config
+    def __init__(
+        self,
+        policy: ActorCritic,
+        config: PPOConfig,
+        bfloat16: bool = False,
+        compile: bool = False,
+    ):
+        self.policy, self.config, self.bfloat16 = policy, config, bfloat16
         self.learning_rate = config.learning_rate
+        # the fused kernel: one pass over all parameters, 3x faster than foreach on CPU
         self.optimizer = torch.optim.AdamW(
-            policy.parameters(), lr=config.learning_rate, weight_decay=config.weight_decay
+            policy.parameters(),
+            lr=config.learning_rate,
+            weight_decay=config.weight_decay,
+            fused=True,
         )
+        self.minibatch_losses = Compiled(self._minibatch_losses, compile)
+
+    def _minibatch_losses(self, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+        device = next(self.policy.parameters()).device
+        with network_precision(device, self.bfloat16):
+            return self.losses(batch)
 
     def losses(self, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
         """Every loss term of one minibatch (normalized obs and states) as scalars."""
@@ -197,10 +209,8 @@ class PPO:
         c = self.config
         sums: dict[str, float] = {}
         count = 0
-        device = next(self.policy.parameters()).device
         for batch in storage.minibatches(c.minibatches, c.epochs, generator):
-            with network_precision(device, c.bfloat16):
-                terms = self.losses(batch)
+            terms = self.minibatch_losses(batch)
             if c.desired_kl > 0:
                 self.learning_rate = adapt_learning_rate(
                     self.learning_rate, float(terms["kl"]), c.desired_kl

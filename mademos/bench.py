@@ -32,41 +32,55 @@ class BenchResult:
         return asdict(self)
 
 
+class EnvStepper:
+    """Steps one batched env with random actions around the standing pose and times it.
+
+    Raw physics is the time spent inside MuJoCo's threaded stepping during the same steps, so
+    both rates see the same states, contacts and resets.
+    """
+
+    def __init__(self, name: str, num_envs: int, threads: int = 2, seed: int = 0):
+        self.env = make(name, num_envs=num_envs, seed=seed, sim={"nthread": threads})
+        self.physics_time = 0.0
+        physics_step = self.env.sim.step
+
+        def timed_physics(ctrl: np.ndarray) -> np.ndarray:
+            start = time.perf_counter()
+            diverged = physics_step(ctrl)
+            self.physics_time += time.perf_counter() - start
+            return diverged
+
+        self.env.reset(seed=seed)
+        rng = np.random.default_rng(seed)
+        self.actions = rng.normal(0.0, 0.5, size=(50, num_envs, self.env.robot.num_motors))
+        self.env.step(self.actions[0])  # warm-up: thread pool start, first contacts
+        self.env.sim.step = timed_physics
+        self.count = 0
+
+    def measure(self, seconds: float) -> tuple[float, float]:
+        """(raw physics, env step) robot steps per second over about `seconds`."""
+        self.physics_time, steps, start = 0.0, 0, time.perf_counter()
+        while (elapsed := time.perf_counter() - start) < seconds or steps < 3:
+            self.env.step(self.actions[self.count % len(self.actions)])
+            self.count += 1
+            steps += 1
+        robot_steps = steps * self.env.num_envs
+        return robot_steps / self.physics_time, robot_steps / elapsed
+
+    def close(self) -> None:
+        self.env.close()
+
+
 def bench_env(
     name: str, num_envs: int, threads: int = 2, seconds: float = 3.0, seed: int = 0
 ) -> BenchResult:
-    """Measures one env at one batch size, stepping random actions around the standing pose.
-
-    Raw physics is the time spent inside MuJoCo's threaded stepping during the same run, so
-    both figures see the same states, contacts and resets.
-    """
-    env = make(name, num_envs=num_envs, seed=seed, sim={"nthread": threads})
-    physics_time = 0.0
-    physics_step = env.sim.step
-
-    def timed_physics(ctrl: np.ndarray) -> np.ndarray:
-        nonlocal physics_time
-        start = time.perf_counter()
-        diverged = physics_step(ctrl)
-        physics_time += time.perf_counter() - start
-        return diverged
-
+    """Measures one env at one batch size (`EnvStepper`)."""
+    stepper = EnvStepper(name, num_envs, threads, seed)
     try:
-        env.reset(seed=seed)
-        rng = np.random.default_rng(seed)
-        actions = rng.normal(0.0, 0.5, size=(50, num_envs, env.robot.num_motors))
-        env.step(actions[0])  # warm-up: thread pool start, first contacts
-        env.sim.step = timed_physics
-        count, start = 0, time.perf_counter()
-        while (elapsed := time.perf_counter() - start) < seconds or count < 3:
-            env.step(actions[count % len(actions)])
-            count += 1
+        raw, stepped = stepper.measure(seconds)
     finally:
-        env.close()
-    steps = count * num_envs
-    return BenchResult(
-        name, num_envs, threads, steps / physics_time, steps / elapsed, physics_time / elapsed
-    )
+        stepper.close()
+    return BenchResult(name, num_envs, threads, raw, stepped, stepped / raw)
 
 
 def bench_parallel_env(name: str, seconds: float = 3.0, seed: int = 0) -> float:

@@ -155,7 +155,18 @@ def bench_command(args: argparse.Namespace) -> None:
             for name, rate in rates.items():
                 print(f"{name:<22} single-robot PettingZoo env: {rate:,.0f} steps/s")
         return
-    results = bench.run(args.envs, args.num_envs, args.threads, args.seconds)
+    if args.train:
+        from mademos import train_bench, train_config
+
+        sizes = args.num_envs or [train_config.RunnerConfig().num_envs]
+        trained = train_bench.run(args.train, args.envs, sizes, args.rounds)
+        if args.json:
+            print(json.dumps([r.as_dict() for r in trained], indent=2))
+        else:
+            print(train_bench.format_table(trained))
+        return
+    sizes = args.num_envs or bench.DEFAULT_SIZES
+    results = bench.run(args.envs, sizes, args.threads, args.seconds)
     if args.json:
         print(json.dumps([r.as_dict() for r in results], indent=2))
     else:
@@ -211,7 +222,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     bench = commands.add_parser("bench", help="measure raw physics vs env step throughput")
     bench.add_argument("--envs", nargs="+", default=list(DEFAULT_ENVS), help="registered env names")
-    bench.add_argument("--num-envs", nargs="+", type=positive_int, default=list(DEFAULT_SIZES))
+    bench.add_argument(
+        "--num-envs",
+        nargs="+",
+        type=positive_int,
+        help=f"batch sizes (default: {' '.join(map(str, DEFAULT_SIZES))}; with --train the "
+        "training default)",
+    )
     bench.add_argument("--threads", type=positive_int, default=2, help="physics worker threads")
     bench.add_argument("--seconds", type=float, default=3.0, help="measuring time per figure")
     bench.add_argument(
@@ -219,6 +236,17 @@ def build_parser() -> argparse.ArgumentParser:
     )
     bench.add_argument(
         "--pettingzoo", action="store_true", help="measure the single-robot PettingZoo env instead"
+    )
+    bench.add_argument(
+        "--train",
+        nargs="+",
+        choices=["demos", "ppo", "mappo"],
+        metavar="ALGO",
+        help="measure training throughput (collect + update) of demos, ppo and/or mappo "
+        "against env-only stepping, in alternation",
+    )
+    bench.add_argument(
+        "--rounds", type=positive_int, default=5, help="with --train: alternations measured"
     )
     bench.set_defaults(run=bench_command)
     return parser

@@ -11,11 +11,13 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from mademos.algos.acceleration import PRECISIONS
 from mademos.algos.ppo import PPOConfig
 from mademos.config import build, load_yaml, merge, set_dotted
 from mademos.errors import ConfigError
 
 ALGOS = ("demos", "ppo", "mappo")
+COMPILE_MIN_ITERATIONS = 200
 LOGGERS = ("none", "wandb")
 
 
@@ -33,6 +35,12 @@ class RunnerConfig:
         logger: `none` or `wandb` (offline when no account is configured).
         device: `auto` (GPU when present), `cpu` or `cuda`.
         torch_threads: CPU threads for the networks (0: leave torch's default).
+        precision: the networks' matrix products: `float32`, `bfloat16` (parameters, losses
+            and the optimizer stay float32) or `auto`: bfloat16 where the hardware has it (a
+            GPU with bfloat16, a CPU with AMX or AVX512-BF16), float32 elsewhere.
+        compile: compute the PPO losses and their backward with torch.compile, in runs of at
+            least `COMPILE_MIN_ITERATIONS` iterations (compiling takes about 15 s once, which
+            shorter runs do not earn back); falls back to eager PyTorch if compiling fails.
         progress: show a progress bar.
     """
 
@@ -44,6 +52,8 @@ class RunnerConfig:
     logger: str = "none"
     device: str = "auto"
     torch_threads: int = 0
+    precision: str = "auto"
+    compile: bool = True
     progress: bool = True
 
     def __post_init__(self):
@@ -55,6 +65,8 @@ class RunnerConfig:
             raise ValueError(f"logger must be one of {LOGGERS}, got '{self.logger}'")
         if self.device not in ("auto", "cpu", "cuda"):
             raise ValueError(f"device must be auto, cpu or cuda, got '{self.device}'")
+        if self.precision not in PRECISIONS:
+            raise ValueError(f"precision must be one of {PRECISIONS}, got '{self.precision}'")
 
 
 @dataclass

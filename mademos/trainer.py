@@ -18,9 +18,10 @@ import yaml
 from tqdm import tqdm
 
 from mademos import checkpoint
+from mademos.algos.acceleration import Compiled, network_precision, use_bfloat16
 from mademos.algos.actors import DemosActor
 from mademos.algos.demos import connection_strength, motor_strength, relative_strength
-from mademos.algos.ppo import PPO, network_precision
+from mademos.algos.ppo import PPO
 from mademos.algos.storage import RolloutStorage
 from mademos.config import to_dict
 from mademos.envs.multiagent import BatchedMultiAgentEnv
@@ -29,7 +30,7 @@ from mademos.errors import ConfigError
 from mademos.loggers import CsvLogger, WandbLogger
 from mademos.plots import connection_column, connection_grid, learning_curve, read_metrics
 from mademos.policies import ACTION_MODES, ActionSplitter, make_policy
-from mademos.train_config import TrainConfig
+from mademos.train_config import COMPILE_MIN_ITERATIONS, TrainConfig
 
 
 def pick_device(name: str) -> torch.device:
@@ -110,10 +111,15 @@ class Trainer:
         self.device = pick_device(r.device)
         self.env = make_env(config)
         self.policy = make_policy(config, self.env).to(self.device)
-        self.ppo = PPO(self.policy, config.ppo)
+        steps = config.ppo.steps_per_env
+        self.batch_steps = steps * r.num_envs
+        self.iterations = -(-r.total_steps // self.batch_steps)
+        self.bfloat16 = use_bfloat16(r.precision, self.device)
+        compile = r.compile and self.iterations >= COMPILE_MIN_ITERATIONS
+        self.ppo = PPO(self.policy, config.ppo, self.bfloat16, compile)
+        self.agent_means = Compiled(self._agent_means, compile)
         self.splitter = ActionSplitter(self.env, self.device)
         self.generator = torch.Generator().manual_seed(r.seed)
-        steps = config.ppo.steps_per_env
         self.storage = RolloutStorage(
             steps,
             r.num_envs,
@@ -122,8 +128,6 @@ class Trainer:
             self.env.robot.num_motors,
             self.device,
         )
-        self.batch_steps = steps * r.num_envs
-        self.iterations = -(-r.total_steps // self.batch_steps)
         self.iteration = 0
         self.episodes = EpisodeTracker(r.num_envs)
         self.checkpoints = self.run_dir / "checkpoints"
@@ -215,11 +219,11 @@ class Trainer:
             obs = torch.as_tensor(self.obs, dtype=torch.float32, device=self.device)
             state = torch.as_tensor(env.state(), device=self.device)
             with torch.no_grad():
+                # eager: torch.compile loses in-place updates of the 0-dim float64 count
                 policy.update_normalizers(obs, state)
                 obs_n, state_n = policy.normalize(obs, state)
-                with network_precision(self.device, ppo.bfloat16):
-                    agent_means = {a: m.float() for a, m in policy.actor.agent_means(obs_n).items()}
-                    value = policy.critic(state_n).float()
+            agent_means = self.agent_means(obs_n)
+            with torch.no_grad():
                 mean = self.splitter.combine(agent_means)
                 std = policy.actor.log_std.exp().expand_as(mean)
                 distribution = torch.distributions.Normal(mean, std)
@@ -240,7 +244,6 @@ class Trainer:
                 means=mean,
                 stds=std,
                 log_probs=log_prob,
-                values=value,
                 rewards=torch.as_tensor(bootstrapped, dtype=torch.float32, device=self.device),
                 dones=torch.as_tensor(
                     terminated | truncated, dtype=torch.float32, device=self.device
@@ -249,10 +252,24 @@ class Trainer:
             self.obs = env.merge(observations)
             self._accumulate(sums, reward, info)
         with torch.no_grad():
+            # the critic does not change during a rollout: one pass over all its states
+            states = self.storage.states
+            values = self.values(states.reshape(-1, states.shape[-1]))
+            self.storage.values.copy_(values.reshape(states.shape[:2]))
             state = torch.as_tensor(env.state(), device=self.device)
-            last_values = policy.critic(policy.state_normalizer(state))
+            last_values = self.values(policy.state_normalizer(state))
         self.storage.finish(last_values, ppo.gamma, ppo.lam)
         return {name: total / ppo.steps_per_env for name, total in sums.items()}
+
+    def _agent_means(self, obs: torch.Tensor) -> dict[str, torch.Tensor]:
+        """{agent: action mean [N, m_i]} (float32) from normalized observations [N, D]."""
+        with torch.no_grad(), network_precision(self.device, self.bfloat16):
+            return {a: m.float() for a, m in self.policy.actor.agent_means(obs).items()}
+
+    def values(self, states: torch.Tensor) -> torch.Tensor:
+        """V(s) [B] (float32) from normalized privileged states [B, S]."""
+        with torch.no_grad(), network_precision(self.device, self.bfloat16):
+            return self.policy.critic(states).float()
 
     def _timeout_values(
         self, info: dict, terminated: np.ndarray, truncated: np.ndarray
@@ -267,7 +284,7 @@ class Trainer:
         if cut.any():
             final = torch.as_tensor(info["final_state"][cut], device=self.device)
             with torch.no_grad():
-                values = self.policy.critic(self.policy.state_normalizer(final)).cpu().numpy()
+                values = self.values(self.policy.state_normalizer(final)).cpu().numpy()
             extra[ids[cut]] = self.config.ppo.gamma * values
         return extra
 

@@ -10,10 +10,12 @@ import pytest
 import torch
 
 from mademos import ConfigError, MademosError, train_config
+from mademos import trainer as trainer_module
 from mademos.checkpoint import load
 from mademos.cli import main
 from mademos.config import build, load_yaml
 from mademos.run import load_run
+from mademos.train_config import COMPILE_MIN_ITERATIONS
 from mademos.trainer import Trainer
 
 EASY = {"env_config.episode_length_s": 5.0}
@@ -189,6 +191,7 @@ def test_a_failing_logger_never_stops_training(tmp_path, monkeypatch):
         (["--set", "ppo.learning_rate=-1e-3"], "learning_rate must be positive"),
         (["--set", "ppo.lerning_rate=1e-3"], "unknown key 'lerning_rate'"),
         (["--set", "env_config.sim.substeps=0"], "substeps"),
+        (["--set", "runner.precision=float16"], "precision must be one of"),
     ],
 )
 def test_bad_configs_fail_clearly_before_any_work(args, message, tmp_path, capsys):
@@ -332,13 +335,47 @@ def test_cli_trains_and_writes_a_run_directory(tmp_path, capsys):
     assert "--resume" in capsys.readouterr().err
 
 
-def test_bfloat16_networks_train_with_float32_losses(tmp_path):
-    trainer = Trainer(config("demos", iterations=2, **{"ppo.bfloat16": True}), tmp_path / "run")
+@pytest.mark.parametrize("algo", ["ppo", "demos", "mappo"])
+def test_bfloat16_networks_train_with_float32_losses(algo, tmp_path):
+    trainer = Trainer(
+        config(algo, iterations=2, **{"runner.precision": "bfloat16"}), tmp_path / "run"
+    )
     before = [p.detach().clone() for p in trainer.policy.parameters()]
     rows_ = [trainer.run_iteration() for _ in range(2)]
     trainer.close()
+    assert trainer.bfloat16
     assert all(np.isfinite(r["loss/surrogate"]) and np.isfinite(r["loss/value"]) for r in rows_)
     assert all(p.dtype == torch.float32 for p in trainer.policy.parameters())
+    assert trainer.storage.means.dtype == trainer.storage.values.dtype == torch.float32
     assert any(
         not torch.equal(a, b) for a, b in zip(before, trainer.policy.parameters(), strict=True)
     )
+
+
+@pytest.mark.parametrize(("iterations", "compiled"), [(3, False), (COMPILE_MIN_ITERATIONS, True)])
+def test_only_runs_long_enough_to_earn_back_compiling_are_compiled(iterations, compiled, tmp_path):
+    trainer = Trainer(config("ppo", iterations=iterations), tmp_path / "run")
+    trainer.close()
+    assert trainer.ppo.minibatch_losses.compiled is compiled
+    assert trainer.agent_means.compiled is compiled
+
+
+def test_stored_values_are_the_critic_on_the_stored_states(tmp_path):
+    trainer = Trainer(config("mappo", iterations=1, **{"runner.precision": "float32"}), tmp_path)
+    trainer.collect()
+    trainer.close()
+    states = trainer.storage.states
+    with torch.no_grad():
+        expected = trainer.policy.critic(states.reshape(-1, states.shape[-1]))
+    torch.testing.assert_close(trainer.storage.values, expected.reshape(states.shape[:2]))
+
+
+def test_compiled_agent_means_match_eager(tmp_path, monkeypatch):
+    monkeypatch.setattr(trainer_module, "COMPILE_MIN_ITERATIONS", 1)
+    trainer = Trainer(config("demos", iterations=1), tmp_path / "run")
+    trainer.close()
+    obs = torch.randn(16, trainer.env.layout.global_dim)
+    eager, compiled = trainer._agent_means(obs), trainer.agent_means(obs)
+    assert trainer.agent_means.compiled and set(compiled) == set(eager)
+    for agent, mean in eager.items():
+        torch.testing.assert_close(compiled[agent], mean, rtol=1e-2, atol=1e-3)

@@ -7,13 +7,18 @@ import math
 import pytest
 import torch
 
+from mademos.algos.actors import DemosActor
+from mademos.algos.critic import Critic
 from mademos.algos.ppo import (
+    PPO,
+    ActorCritic,
     PPOConfig,
     adapt_learning_rate,
     gaussian_kl,
     surrogate_loss,
     value_loss,
 )
+from mademos.algos.storage import RolloutStorage
 
 
 def test_surrogate_clips_the_ratio():
@@ -65,3 +70,44 @@ def test_paper_defaults():
 def test_negative_learning_rate_is_refused():
     with pytest.raises(ValueError, match="learning_rate"):
         PPOConfig(learning_rate=-1e-3)
+
+
+def tiny_update_setup(seed=0):
+    """A two-branch DEMOS policy and a filled 4 x 8 rollout."""
+    torch.manual_seed(seed)
+    actor = DemosActor({"A": [0, 1, 2], "B": [3, 4]}, {"A": [0], "B": [1, 2]}, 5, 3, (16, 8))
+    policy = ActorCritic(actor, Critic(4, (16, 8)), obs_dim=5, state_dim=4)
+    storage = RolloutStorage(
+        steps=4, num_envs=8, obs_dim=5, state_dim=4, num_motors=3, device="cpu"
+    )
+    for _ in range(4):
+        mean = torch.randn(8, 3)
+        storage.add(
+            obs=torch.randn(8, 5),
+            states=torch.randn(8, 4),
+            actions=mean + torch.randn(8, 3),
+            means=mean,
+            stds=torch.ones(8, 3),
+            log_probs=torch.randn(8),
+            values=torch.randn(8),
+            rewards=torch.randn(8),
+            dones=torch.zeros(8),
+        )
+    storage.finish(torch.zeros(8), 0.99, 0.95)
+    return policy, storage
+
+
+def test_compiled_update_matches_eager():
+    results = []
+    for compile in (False, True):
+        policy, storage = tiny_update_setup()
+        ppo = PPO(policy, PPOConfig(epochs=2, minibatches=2), compile=compile)
+        losses = ppo.update(storage, torch.Generator().manual_seed(0))
+        results.append((losses, [p.detach().clone() for p in policy.parameters()]))
+        assert ppo.minibatch_losses.compiled is compile
+    (eager_losses, eager_params), (compiled_losses, compiled_params) = results
+    assert set(eager_losses) == set(compiled_losses)
+    for name, value in eager_losses.items():
+        assert compiled_losses[name] == pytest.approx(value, rel=1e-4, abs=1e-6), name
+    for a, b in zip(eager_params, compiled_params, strict=True):
+        torch.testing.assert_close(a, b, rtol=1e-4, atol=1e-6)

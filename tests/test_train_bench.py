@@ -1,0 +1,41 @@
+"""`mademos bench --train`: training throughput against env-only stepping."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from mademos import trainer
+from mademos.cli import main
+from mademos.train_bench import bench_training, format_table
+
+
+@pytest.fixture(autouse=True)
+def no_compiling(monkeypatch):
+    # benchmarks train with the defaults, which compile; these checks are about the figures
+    monkeypatch.setattr(trainer, "COMPILE_MIN_ITERATIONS", 10**9)
+
+
+def test_training_is_measured_against_env_only_stepping():
+    result = bench_training("demos", "quadruped_flat", num_envs=8, rounds=2)
+    assert result.env_steps_per_s > 0 and result.train_steps_per_s > 0
+    assert result.collect_s > 0 and result.update_s > 0
+    assert result.ratio == pytest.approx(result.train_steps_per_s / result.env_steps_per_s)
+    assert not result.compiled
+    assert "quadruped_flat" in format_table([result])
+
+
+def test_cli_bench_train_json(capsys):
+    args = ["bench", "--train", "ppo", "mappo", "--envs", "quadruped_flat", "--num-envs", "8"]
+    assert main([*args, "--rounds", "1", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert [r["algo"] for r in rows] == ["ppo", "mappo"]
+    assert {"env_steps_per_s", "train_steps_per_s", "ratio", "bfloat16", "compiled"} <= set(rows[0])
+
+
+def test_cli_bench_train_rejects_unknown_algorithm(capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main(["bench", "--train", "sac"])
+    assert exit_info.value.code == 2
+    assert "invalid choice: 'sac'" in capsys.readouterr().err
