@@ -157,9 +157,11 @@ def bench_command(args: argparse.Namespace) -> None:
         return
     if args.train:
         from mademos import train_bench, train_config
+        from mademos.config import parse_assignment
 
+        assignments = dict(parse_assignment(text) for text in args.set)
         sizes = args.num_envs or [train_config.RunnerConfig().num_envs]
-        trained = train_bench.run(args.train, args.envs, sizes, args.rounds)
+        trained = train_bench.run(args.train, args.envs, sizes, args.rounds, assignments)
         if args.json:
             print(json.dumps([r.as_dict() for r in trained], indent=2))
         else:
@@ -171,6 +173,16 @@ def bench_command(args: argparse.Namespace) -> None:
         print(json.dumps([r.as_dict() for r in results], indent=2))
     else:
         print(bench.format_table(results))
+
+
+def add_set_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override one training config value, e.g. ppo.learning_rate=1e-3 (repeatable)",
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -190,13 +202,7 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--steps", type=positive_int, help="total environment steps")
     train.add_argument("--seed", type=int)
     train.add_argument("--config", help="a YAML file of config overrides")
-    train.add_argument(
-        "--set",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override one config value, e.g. ppo.learning_rate=1e-3 (repeatable)",
-    )
+    add_set_argument(train)
     train.add_argument(
         "--run-dir", help="where to write the run (default: runs/ENV-ALGO-sSEED-TIME)"
     )
@@ -248,6 +254,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument(
         "--rounds", type=positive_int, default=5, help="with --train: alternations measured"
     )
+    add_set_argument(bench)
     bench.set_defaults(run=bench_command)
     return parser
 

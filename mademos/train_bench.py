@@ -91,9 +91,18 @@ def bench_training(
 
 
 def run(
-    algos: Sequence[str], envs: Sequence[str], sizes: Sequence[int], rounds: int = 5
+    algos: Sequence[str],
+    envs: Sequence[str],
+    sizes: Sequence[int],
+    rounds: int = 5,
+    assignments: dict | None = None,
 ) -> list[TrainBenchResult]:
-    return [bench_training(algo, name, n, rounds) for name in envs for n in sizes for algo in algos]
+    return [
+        bench_training(algo, name, n, rounds, assignments=assignments)
+        for name in envs
+        for n in sizes
+        for algo in algos
+    ]
 
 
 def format_table(results: Sequence[TrainBenchResult]) -> str:

@@ -39,3 +39,12 @@ def test_cli_bench_train_rejects_unknown_algorithm(capsys):
         main(["bench", "--train", "sac"])
     assert exit_info.value.code == 2
     assert "invalid choice: 'sac'" in capsys.readouterr().err
+
+
+def test_cli_bench_train_takes_config_overrides(capsys):
+    args = ["bench", "--train", "ppo", "--envs", "quadruped_flat", "--num-envs", "8"]
+    plain = ["--set", "runner.precision=float32", "--rounds", "1", "--json"]
+    assert main([*args, *plain]) == 0
+    assert json.loads(capsys.readouterr().out)[0]["bfloat16"] is False
+    assert main([*args, "--set", "ppo.lerning_rate=1"]) == 2
+    assert "unknown key 'lerning_rate'" in capsys.readouterr().err
