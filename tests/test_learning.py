@@ -1,4 +1,4 @@
-"""Paper-sized learning check (`pytest -m slow`, about 5 minutes on 2 cores): ppo walks on
+"""Paper-sized learning check (`pytest -m slow`, about 3 minutes on 2 cores): ppo walks on
 quadruped_flat by the benchmark's measure. CI runs the CI-sized version in test_trainer.py."""
 
 from __future__ import annotations
