@@ -163,6 +163,8 @@ class Trainer:
             dynamic_ncols=True,
             disable=not self.config.runner.progress,
         )
+        if self.agent_means.compiled:
+            bar.set_postfix_str("compiling the networks (once, about 15 s)")
         try:
             while self.iteration < self.iterations:
                 row = self.run_iteration()
