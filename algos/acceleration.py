@@ -54,7 +54,7 @@ class Compiled:
     def __init__(self, fn: Callable[..., Any], enabled: bool = True):
         self.fn = fn
         self.compiled = enabled
-        self._compiled_fn = torch.compile(fn, dynamic=False) if enabled else fn
+        self._compiled_fn = torch.compile(fn, dynamic=False) if enabled else None
         functools.update_wrapper(self, fn)
 
     def __call__(self, *args: Any, **kwargs: Any) -> Any:

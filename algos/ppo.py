@@ -136,7 +136,7 @@ class PPO:
     """The update: clipped surrogate + value loss - entropy bonus (+ lambda J_de for DEMOS).
 
     Args:
-        policy: the actor-critic being trained.
+        policy: the actor-critic being trained, already on its device.
         config: hyperparameters.
         bfloat16: run the networks' matrix products in bfloat16 (parameters, losses and the
             optimizer stay float32).
@@ -151,6 +151,7 @@ class PPO:
         compile: bool = False,
     ):
         self.policy, self.config, self.bfloat16 = policy, config, bfloat16
+        self.device = next(policy.parameters()).device
         self.learning_rate = config.learning_rate
         # the fused kernel: one pass over all parameters, 3x faster than foreach on CPU
         self.optimizer = torch.optim.AdamW(
@@ -162,8 +163,7 @@ class PPO:
         self.minibatch_losses = Compiled(self._minibatch_losses, compile)
 
     def _minibatch_losses(self, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
-        device = next(self.policy.parameters()).device
-        with network_precision(device, self.bfloat16):
+        with network_precision(self.device, self.bfloat16):
             return self.losses(batch)
 
     def losses(self, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:

@@ -253,13 +253,12 @@ class Trainer:
             )
             self.obs = env.merge(observations)
             self._accumulate(sums, reward, info)
-        with torch.no_grad():
-            # the critic does not change during a rollout: one pass over all its states
-            states = self.storage.states
-            values = self.values(states.reshape(-1, states.shape[-1]))
-            self.storage.values.copy_(values.reshape(states.shape[:2]))
-            state = torch.as_tensor(env.state(), device=self.device)
-            last_values = self.values(policy.state_normalizer(state))
+        # the critic does not change during a rollout: one pass over all its states
+        states = self.storage.states
+        values = self.values(states.reshape(-1, states.shape[-1]))
+        self.storage.values.copy_(values.reshape(states.shape[:2]))
+        state = torch.as_tensor(env.state(), device=self.device)
+        last_values = self.values(policy.state_normalizer(state))
         self.storage.finish(last_values, ppo.gamma, ppo.lam)
         return {name: total / ppo.steps_per_env for name, total in sums.items()}
 
@@ -285,8 +284,7 @@ class Trainer:
         cut = truncated[ids] & ~terminated[ids]
         if cut.any():
             final = torch.as_tensor(info["final_state"][cut], device=self.device)
-            with torch.no_grad():
-                values = self.values(self.policy.state_normalizer(final)).cpu().numpy()
+            values = self.values(self.policy.state_normalizer(final)).cpu().numpy()
             extra[ids[cut]] = self.config.ppo.gamma * values
         return extra
 
