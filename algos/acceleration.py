@@ -1,5 +1,6 @@
-"""How the networks run fast: bfloat16 matrix products and torch.compile, each picked for the
-hardware and each falling back to plain float32 eager PyTorch rather than stopping a run."""
+"""How the networks run fast: bfloat16 matrix products, torch.compile and CPU thread counts,
+each picked for the hardware; the first two fall back to plain float32 eager PyTorch rather
+than stopping a run."""
 
 from __future__ import annotations
 
@@ -40,6 +41,18 @@ def use_bfloat16(precision: str, device: torch.device) -> bool:
 def network_precision(device: torch.device, bfloat16: bool) -> contextlib.AbstractContextManager:
     """Autocast context: linear layers in bfloat16 when asked, everything else float32."""
     return torch.autocast(device.type, dtype=torch.bfloat16, enabled=bfloat16)
+
+
+@contextlib.contextmanager
+def torch_threads(count: int):
+    """Runs the block with `count` CPU threads for torch (0: leave the count as it is)."""
+    previous = torch.get_num_threads()
+    if count:
+        torch.set_num_threads(count)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(previous)
 
 
 class Compiled:

@@ -30,8 +30,9 @@ def connection_strength(
     outputs: torch.Tensor, membership: torch.Tensor, p: float = 2.0
 ) -> torch.Tensor:
     """C [b, b]: C_ij = batch mean of the L-p norm of branch i's outputs on branch j's motors."""
-    on_j = outputs[:, :, None, :] * membership[None, None, :, :]  # [B, i, j, n]
-    return lp_norm(on_j, p, dim=3).mean(dim=0)
+    # membership is 0/1, so summing |x|^p over j's motors is a product with its transpose
+    on_j = outputs.abs().pow(p) @ membership.T  # [B, i, j]
+    return (on_j + EPS).pow(1.0 / p).mean(dim=0)
 
 
 def relative_strength(strength: torch.Tensor) -> torch.Tensor:
@@ -42,3 +43,40 @@ def relative_strength(strength: torch.Tensor) -> torch.Tensor:
 def motor_strength(outputs: torch.Tensor) -> torch.Tensor:
     """S [b, n]: S_im = batch mean of |pi_i(o_i)[m]| (motor-level, for overlapping branches)."""
     return outputs.abs().mean(dim=0)
+
+
+class ConnectionMeter:
+    """C [b, b] and S [b, n] over a whole rollout, accumulated step by step from the outputs
+    that chose the actions, so measuring them costs no extra pass through the networks.
+
+    Every step adds the same number of robots, so the mean of the per-step batch means is the
+    batch mean over the rollout.
+
+    Args:
+        membership: [b, n] 1 where motor m belongs to branch i.
+        p: the norm's exponent.
+    """
+
+    def __init__(self, membership: torch.Tensor, p: float = 2.0):
+        self.membership, self.p = membership, p
+        self.reset()
+
+    def reset(self) -> None:
+        branches = self.membership.shape[0]
+        self.strength_sum = self.membership.new_zeros(branches, branches)
+        self.motor_sum = torch.zeros_like(self.membership)
+        self.count = 0
+
+    def add(self, outputs: torch.Tensor) -> None:
+        """Adds one step's branch outputs [B, b, n]."""
+        self.strength_sum += connection_strength(outputs, self.membership, self.p)
+        self.motor_sum += motor_strength(outputs)
+        self.count += 1
+
+    def strength(self) -> torch.Tensor:
+        """C [b, b] over everything added since the last reset."""
+        return self.strength_sum / max(self.count, 1)
+
+    def motor(self) -> torch.Tensor:
+        """S [b, n] over everything added since the last reset."""
+        return self.motor_sum / max(self.count, 1)

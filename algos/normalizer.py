@@ -29,12 +29,15 @@ class RunningNormalizer(nn.Module):
         if batch == 0:
             return
         var, mean = torch.var_mean(x, dim=0, unbiased=False)
-        total = self.count + batch
+        total = float(self.count) + batch
+        ratio = batch / total
         delta = mean - self.mean
-        ratio = float(batch / total)
-        self.mean += delta * ratio
-        self.var.copy_(self.var * (1 - ratio) + var * ratio + delta.square() * ratio * (1 - ratio))
-        self.count.copy_(total)
+        self.mean.add_(delta, alpha=ratio)
+        # in place: this runs every rollout step, where each separate op costs more than its math
+        self.var.mul_(1 - ratio).add_(var, alpha=ratio).addcmul_(
+            delta, delta, value=ratio * (1 - ratio)
+        )
+        self.count.fill_(total)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return ((x - self.mean) / torch.sqrt(self.var + self.eps)).clamp(-self.clip, self.clip)

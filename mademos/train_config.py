@@ -35,6 +35,10 @@ class RunnerConfig:
         logger: `none` or `wandb` (offline when no account is configured).
         device: `auto` (GPU when present), `cpu` or `cuda`.
         torch_threads: CPU threads for the networks (0: leave torch's default).
+        rollout_threads: CPU threads for the networks while collecting (0: as
+            `torch_threads`). One step of a few hundred robots is too small to share between
+            threads, and on a small CPU a second torch thread waiting for work holds a core
+            that MuJoCo's threads need; 1 made collection 5-9% faster on 2 cores.
         precision: the networks' matrix products: `float32`, `bfloat16` (parameters, losses
             and the optimizer stay float32) or `auto`: bfloat16 where the hardware has it (a
             GPU with bfloat16, a CPU with AMX or AVX512-BF16), float32 elsewhere.
@@ -53,6 +57,7 @@ class RunnerConfig:
     logger: str = "none"
     device: str = "auto"
     torch_threads: int = 0
+    rollout_threads: int = 1
     precision: str = "auto"
     compile: bool = True
     progress: bool = True
@@ -62,6 +67,8 @@ class RunnerConfig:
             raise ValueError("num_envs and total_steps must be at least 1")
         if self.save_interval < 1 or self.keep_checkpoints < 1:
             raise ValueError("save_interval and keep_checkpoints must be at least 1")
+        if self.torch_threads < 0 or self.rollout_threads < 0:
+            raise ValueError("torch_threads and rollout_threads must be at least 0")
         if self.logger not in LOGGERS:
             raise ValueError(f"logger must be one of {LOGGERS}, got '{self.logger}'")
         if self.device not in ("auto", "cpu", "cuda"):

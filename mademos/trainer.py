@@ -18,9 +18,14 @@ import yaml
 from tqdm import tqdm
 
 from mademos import checkpoint
-from mademos.algos.acceleration import Compiled, network_precision, use_bfloat16
+from mademos.algos.acceleration import (
+    Compiled,
+    network_precision,
+    torch_threads,
+    use_bfloat16,
+)
 from mademos.algos.actors import DemosActor
-from mademos.algos.demos import connection_strength, motor_strength, relative_strength
+from mademos.algos.demos import ConnectionMeter, relative_strength
 from mademos.algos.ppo import PPO
 from mademos.algos.storage import RolloutStorage
 from mademos.config import to_dict
@@ -118,6 +123,8 @@ class Trainer:
         compile = r.compile and self.iterations >= COMPILE_MIN_ITERATIONS
         self.ppo = PPO(self.policy, config.ppo, self.bfloat16, compile)
         self.agent_means = Compiled(self._agent_means, compile)
+        # compiled for the one pass over a whole rollout's states; other batches vary in size
+        self.rollout_values = Compiled(self.values, compile)
         self.splitter = ActionSplitter(self.env, self.device)
         self.generator = torch.Generator().manual_seed(r.seed)
         self.storage = RolloutStorage(
@@ -130,6 +137,12 @@ class Trainer:
         )
         self.iteration = 0
         self.episodes = EpisodeTracker(r.num_envs)
+        actor = self.policy.actor
+        self.connection_meter = (
+            ConnectionMeter(actor.branch_motors, config.ppo.demos_p)
+            if isinstance(actor, DemosActor)
+            else None
+        )
         self.checkpoints = self.run_dir / "checkpoints"
         self.metrics = CsvLogger(self.run_dir / "metrics.csv")
         self.wandb_id: str | None = None
@@ -199,7 +212,6 @@ class Trainer:
         row = {
             "iteration": float(self.iteration),
             "env_steps": float(self.iteration * self.batch_steps),
-            "steps_per_s": self.batch_steps / (collect_time + update_time),
             "collect_s": collect_time,
             "update_s": update_time,
             **sums,
@@ -207,6 +219,8 @@ class Trainer:
             **losses,
             **self.connections(),
         }
+        # everything an iteration costs but writing the row out
+        row["steps_per_s"] = self.batch_steps / (time.perf_counter() - start)
         self.metrics.log(row)
         if self.wandb is not None:
             self.wandb.log(row, step=int(row["env_steps"]))
@@ -217,50 +231,58 @@ class Trainer:
         env, policy, ppo = self.env, self.policy, self.config.ppo
         sums: dict[str, float] = {}
         self.episodes.clear()
-        for _ in range(ppo.steps_per_env):
-            obs = torch.as_tensor(self.obs, dtype=torch.float32, device=self.device)
-            state = torch.as_tensor(env.state(), device=self.device)
-            with torch.no_grad():
-                # eager: torch.compile loses in-place updates of the 0-dim float64 count
-                policy.update_normalizers(obs, state)
-                obs_n, state_n = policy.normalize(obs, state)
-            agent_means = self.agent_means(obs_n)
-            with torch.no_grad():
-                mean = self.splitter.combine(agent_means)
-                std = policy.actor.log_std.exp().expand_as(mean)
-                distribution = torch.distributions.Normal(mean, std)
-                action = distribution.sample()
-                log_prob = distribution.log_prob(action).sum(dim=-1)
-            observations, rewards, terminations, truncations, infos = env.step(
-                self.splitter.split(action, mean, agent_means)
-            )
-            agent = env.agents[0]
-            reward, info = rewards[agent], infos[agent]
-            terminated, truncated = terminations[agent], truncations[agent]
-            self.episodes.step(reward, terminated, truncated)
-            bootstrapped = reward + self._timeout_values(info, terminated, truncated)
-            self.storage.add(
-                obs=obs_n,
-                states=state_n,
-                actions=action,
-                means=mean,
-                stds=std,
-                log_probs=log_prob,
-                rewards=torch.as_tensor(bootstrapped, dtype=torch.float32, device=self.device),
-                dones=torch.as_tensor(
-                    terminated | truncated, dtype=torch.float32, device=self.device
-                ),
-            )
-            self.obs = env.merge(observations)
-            self._accumulate(sums, reward, info)
+        if self.connection_meter is not None:
+            self.connection_meter.reset()
+        with torch_threads(self.config.runner.rollout_threads):
+            for _ in range(ppo.steps_per_env):
+                self._rollout_step(sums)
         # the critic does not change during a rollout: one pass over all its states
         states = self.storage.states
-        values = self.values(states.reshape(-1, states.shape[-1]))
+        values = self.rollout_values(states.reshape(-1, states.shape[-1]))
         self.storage.values.copy_(values.reshape(states.shape[:2]))
         state = torch.as_tensor(env.state(), device=self.device)
         last_values = self.values(policy.state_normalizer(state))
         self.storage.finish(last_values, ppo.gamma, ppo.lam)
         return {name: total / ppo.steps_per_env for name, total in sums.items()}
+
+    def _rollout_step(self, sums: dict[str, float]) -> None:
+        """Acts with the current policy for one control step of every robot and stores it."""
+        env, policy = self.env, self.policy
+        obs = torch.as_tensor(self.obs, dtype=torch.float32, device=self.device)
+        state = torch.as_tensor(env.state(), device=self.device)
+        with torch.no_grad():
+            # eager: torch.compile loses in-place updates of the 0-dim float64 count
+            policy.update_normalizers(obs, state)
+            obs_n, state_n = policy.normalize(obs, state)
+        agent_means = self.agent_means(obs_n)
+        with torch.no_grad():
+            if self.connection_meter is not None:
+                self.connection_meter.add(torch.stack(list(agent_means.values()), dim=1))
+            mean = self.splitter.combine(agent_means)
+            std = policy.actor.log_std.exp().expand_as(mean)
+            distribution = torch.distributions.Normal(mean, std, validate_args=False)
+            action = distribution.sample()
+            log_prob = distribution.log_prob(action).sum(dim=-1)
+        observations, rewards, terminations, truncations, infos = env.step(
+            self.splitter.split(action, mean, agent_means)
+        )
+        agent = env.agents[0]
+        reward, info = rewards[agent], infos[agent]
+        terminated, truncated = terminations[agent], truncations[agent]
+        self.episodes.step(reward, terminated, truncated)
+        bootstrapped = reward + self._timeout_values(info, terminated, truncated)
+        self.storage.add(
+            obs=obs_n,
+            states=state_n,
+            actions=action,
+            means=mean,
+            stds=std,
+            log_probs=log_prob,
+            rewards=torch.as_tensor(bootstrapped, dtype=torch.float32, device=self.device),
+            dones=torch.as_tensor(terminated | truncated, dtype=torch.float32, device=self.device),
+        )
+        self.obs = env.merge(observations)
+        self._accumulate(sums, reward, info)
 
     def _agent_means(self, obs: torch.Tensor) -> dict[str, torch.Tensor]:
         """{agent: action mean [N, m_i]} (float32) from normalized observations [N, D]."""
@@ -303,18 +325,15 @@ class Trainer:
             sums[name] = sums.get(name, 0.0) + float(value)
 
     def connections(self) -> dict[str, float]:
-        """DEMOS, on this iteration's rollout batch: C_ij (`strength/i->j`), C_ij / C_jj
-        (`connection/i->j`, i != j) and, for motors on several branches, S_im
-        (`motor_strength/i->m`)."""
-        actor = self.policy.actor
-        if not isinstance(actor, DemosActor):
+        """DEMOS, over this iteration's rollout and the policy that collected it: C_ij
+        (`strength/i->j`), C_ij / C_jj (`connection/i->j`, i != j) and, for motors on several
+        branches, S_im (`motor_strength/i->m`)."""
+        meter, actor = self.connection_meter, self.policy.actor
+        if meter is None:
             return {}
-        obs = self.storage.obs.reshape(-1, self.storage.obs.shape[-1])
-        with torch.no_grad():
-            outputs = actor.branch_outputs(obs)
-            strength = connection_strength(outputs, actor.branch_motors, self.config.ppo.demos_p)
-            relative = relative_strength(strength).cpu().numpy()
-            motors = motor_strength(outputs).cpu().numpy()
+        strength = meter.strength()
+        relative = relative_strength(strength).cpu().numpy()
+        motors = meter.motor().cpu().numpy()
         strength = strength.cpu().numpy()
         agents, names = actor.agents, self.env.robot.motors
         shared = np.flatnonzero(actor.branch_motors.sum(dim=0).cpu().numpy() > 1)

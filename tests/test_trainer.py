@@ -11,6 +11,7 @@ import torch
 
 from mademos import ConfigError, MademosError, train_config
 from mademos import trainer as trainer_module
+from mademos.algos.demos import connection_strength
 from mademos.checkpoint import load
 from mademos.cli import main
 from mademos.config import build, load_yaml
@@ -46,14 +47,23 @@ def rows(run_dir):
 @pytest.mark.parametrize("algo", ["ppo", "demos", "mappo"])
 def test_short_training_improves_reward(algo, tmp_path):
     # CI-sized: 46k steps with a fixed, larger learning rate; the paper-sized learning checks
-    # are benchmarks (docs/BENCHMARKS.md)
+    # are benchmarks (docs/BENCHMARKS.md). This early the total reward sits near its clip at
+    # zero, so the task's own term is the signal: over seeds 0-2 it grew 1.7-4.5x here
     fast = {"ppo.desired_kl": 0.0, "ppo.learning_rate": 1e-3}
     trainer = Trainer(config(algo, num_envs=64, iterations=30, **fast), tmp_path / algo)
     trainer.train()
     trainer.close()
-    rewards = [float(r["reward"]) for r in rows(tmp_path / algo)]
-    assert len(rewards) == 30
-    assert np.mean(rewards[-5:]) > 1.3 * np.mean(rewards[:5])
+    metrics = rows(tmp_path / algo)
+    assert len(metrics) == 30
+
+    def early_and_late(column):
+        values = [float(r[column]) for r in metrics]
+        return np.mean(values[:5]), np.mean(values[-5:])
+
+    early, late = early_and_late("reward/tracking_lin_vel")
+    assert late > 1.4 * early
+    early, late = early_and_late("forward_velocity")
+    assert late > early + 0.05
 
 
 def test_run_directory_contents(tmp_path):
@@ -263,6 +273,20 @@ def test_a_write_killed_midway_leaves_the_last_checkpoint_usable(tmp_path, monke
     assert load(run / "checkpoints" / "last.pt")["iteration"] == 1
 
 
+def test_demos_connections_are_those_of_the_collecting_policy_on_the_rollout(tmp_path):
+    trainer = Trainer(config("demos", **{"runner.precision": "float32"}), tmp_path / "run")
+    trainer.collect()
+    actor, storage = trainer.policy.actor, trainer.storage
+    with torch.no_grad():
+        outputs = actor.branch_outputs(storage.obs.reshape(-1, storage.obs.shape[-1]))
+    expected = connection_strength(outputs, actor.branch_motors).numpy()
+    row = trainer.connections()
+    trainer.close()
+    for i, a in enumerate(actor.agents):
+        for j, b in enumerate(actor.agents):
+            assert row[f"strength/{a}->{b}"] == pytest.approx(expected[i, j], rel=1e-4)
+
+
 def test_demos_logs_motor_strength_for_motors_on_several_branches(tmp_path):
     # the humanoid's legs both start at the pelvis; make the hip yaws shared by both legs
     branches = {
@@ -358,6 +382,7 @@ def test_only_runs_long_enough_to_earn_back_compiling_are_compiled(iterations, c
     trainer.close()
     assert trainer.ppo.minibatch_losses.compiled is compiled
     assert trainer.agent_means.compiled is compiled
+    assert trainer.rollout_values.compiled is compiled
 
 
 def test_stored_values_are_the_critic_on_the_stored_states(tmp_path):
@@ -370,7 +395,7 @@ def test_stored_values_are_the_critic_on_the_stored_states(tmp_path):
     torch.testing.assert_close(trainer.storage.values, expected.reshape(states.shape[:2]))
 
 
-def test_compiled_agent_means_match_eager(tmp_path, monkeypatch):
+def test_compiled_rollout_networks_match_eager(tmp_path, monkeypatch):
     monkeypatch.setattr(trainer_module, "COMPILE_MIN_ITERATIONS", 1)
     trainer = Trainer(config("demos", iterations=1), tmp_path / "run")
     trainer.close()
@@ -379,3 +404,8 @@ def test_compiled_agent_means_match_eager(tmp_path, monkeypatch):
     assert trainer.agent_means.compiled and set(compiled) == set(eager)
     for agent, mean in eager.items():
         torch.testing.assert_close(compiled[agent], mean, rtol=1e-2, atol=1e-3)
+    states = torch.randn(24 * 16, trainer.env.state_dim)
+    assert trainer.rollout_values.compiled
+    torch.testing.assert_close(
+        trainer.rollout_values(states), trainer.values(states), rtol=1e-2, atol=1e-2
+    )

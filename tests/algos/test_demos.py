@@ -7,6 +7,7 @@ import torch
 
 from mademos.algos.actors import DemosActor, LocalActors
 from mademos.algos.demos import (
+    ConnectionMeter,
     connection_strength,
     decentralization_loss,
     motor_strength,
@@ -48,6 +49,19 @@ def test_connection_strength_on_known_outputs():
     assert torch.allclose(relative, torch.tensor([[1.0, 1.0], [0.0, 1.0]]), atol=1e-3)
     expected = torch.tensor([[3.0, 4.0, 2.0], [0.0, 0.0, 2.0]])
     assert torch.allclose(motor_strength(outputs), expected)
+
+
+def test_connection_meter_over_steps_is_the_rollout_batch_mean():
+    torch.manual_seed(0)
+    steps = torch.randn(5, 7, 2, 3)  # [T, B, b, n]
+    meter = ConnectionMeter(MEMBERSHIP, p=2)
+    meter.add(torch.ones(7, 2, 3))  # from an earlier rollout: reset forgets it
+    meter.reset()
+    for outputs in steps:
+        meter.add(outputs)
+    batch = steps.reshape(-1, 2, 3)
+    assert torch.allclose(meter.strength(), connection_strength(batch, MEMBERSHIP, p=2))
+    assert torch.allclose(meter.motor(), motor_strength(batch))
 
 
 def test_demos_mean_is_the_sum_of_masked_branch_outputs():
