@@ -248,7 +248,7 @@ def build_parser() -> argparse.ArgumentParser:
         nargs="+",
         choices=["demos", "ppo", "mappo"],
         metavar="ALGO",
-        help="measure training throughput (collect + update) of demos, ppo and/or mappo "
+        help="measure training throughput (whole iterations) of demos, ppo and/or mappo "
         "against env-only stepping, in alternation",
     )
     bench.add_argument(

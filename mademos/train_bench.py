@@ -1,5 +1,5 @@
-"""`mademos bench --train ALGO`: training throughput (collect + update) against env-only
-stepping of the same env and batch size.
+"""`mademos bench --train ALGO`: training throughput (whole iterations: collect, update,
+metrics) against env-only stepping of the same env and batch size.
 
 The two are measured in alternation in one process, round after round, and compared by their
 medians, so a slower or faster stretch of a shared machine moves both figures alike. The
