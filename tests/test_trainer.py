@@ -202,6 +202,7 @@ def test_a_failing_logger_never_stops_training(tmp_path, monkeypatch):
         (["--set", "ppo.lerning_rate=1e-3"], "unknown key 'lerning_rate'"),
         (["--set", "env_config.sim.substeps=0"], "substeps"),
         (["--set", "runner.precision=float16"], "precision must be one of"),
+        (["--set", "runner.rollout_threads=-1"], "rollout_threads must be at least 0"),
     ],
 )
 def test_bad_configs_fail_clearly_before_any_work(args, message, tmp_path, capsys):
@@ -383,6 +384,26 @@ def test_only_runs_long_enough_to_earn_back_compiling_are_compiled(iterations, c
     assert trainer.ppo.minibatch_losses.compiled is compiled
     assert trainer.agent_means.compiled is compiled
     assert trainer.rollout_values.compiled is compiled
+
+
+def test_collection_runs_the_networks_on_rollout_threads(tmp_path, monkeypatch):
+    previous = torch.get_num_threads()
+    torch.set_num_threads(2)
+    trainer = Trainer(config("demos", iterations=1), tmp_path / "run")
+    counts = []
+    step = trainer.env.step
+
+    def counting_step(actions):
+        counts.append(torch.get_num_threads())
+        return step(actions)
+
+    monkeypatch.setattr(trainer.env, "step", counting_step)
+    trainer.run_iteration()
+    trainer.close()
+    after = torch.get_num_threads()
+    torch.set_num_threads(previous)
+    assert counts == [trainer.config.runner.rollout_threads] * 24 == [1] * 24
+    assert after == 2  # the update and everything after: all threads
 
 
 def test_stored_values_are_the_critic_on_the_stored_states(tmp_path):

@@ -1,4 +1,4 @@
-"""Precision choice and the compile wrapper that falls back to eager PyTorch."""
+"""Precision choice, thread counts and the compile wrapper that falls back to eager PyTorch."""
 
 from __future__ import annotations
 
@@ -6,7 +6,12 @@ import pytest
 import torch
 
 from mademos.algos import acceleration
-from mademos.algos.acceleration import Compiled, cpu_has_native_bfloat16, use_bfloat16
+from mademos.algos.acceleration import (
+    Compiled,
+    cpu_has_native_bfloat16,
+    torch_threads,
+    use_bfloat16,
+)
 
 CPU = torch.device("cpu")
 
@@ -82,3 +87,13 @@ def test_errors_of_the_function_itself_still_raise():
         pytest.raises(RuntimeError, match="inconsistent tensor size"),
     ):
         Compiled(bad)(torch.ones(3))
+
+
+def test_torch_threads_sets_the_count_inside_and_restores_it_after_errors():
+    before = torch.get_num_threads()
+    with pytest.raises(RuntimeError), torch_threads(1):
+        assert torch.get_num_threads() == 1
+        raise RuntimeError("stopped")
+    assert torch.get_num_threads() == before
+    with torch_threads(0):  # 0 leaves the count alone
+        assert torch.get_num_threads() == before
