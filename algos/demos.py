@@ -54,11 +54,10 @@ class ConnectionMeter:
 
     Args:
         membership: [b, n] 1 where motor m belongs to branch i.
-        p: the norm's exponent.
     """
 
-    def __init__(self, membership: torch.Tensor, p: float = 2.0):
-        self.membership, self.p = membership, p
+    def __init__(self, membership: torch.Tensor):
+        self.membership = membership
         self.reset()
 
     def reset(self) -> None:
@@ -67,10 +66,10 @@ class ConnectionMeter:
         self.motor_sum = torch.zeros_like(self.membership)
         self.count = 0
 
-    def add(self, outputs: torch.Tensor) -> None:
-        """Adds one step's branch outputs [B, b, n]."""
-        self.strength_sum += connection_strength(outputs, self.membership, self.p)
-        self.motor_sum += motor_strength(outputs)
+    def add(self, strength: torch.Tensor, motor: torch.Tensor) -> None:
+        """Adds one step's `connection_strength` [b, b] and `motor_strength` [b, n]."""
+        self.strength_sum += strength
+        self.motor_sum += motor
         self.count += 1
 
     def strength(self) -> torch.Tensor:

@@ -100,7 +100,13 @@ class GroupedMLP(nn.Module):
         """[g, B, max in] -> [g, B, max out]."""
         last = len(self.weights) - 1
         for k, (weight, bias) in enumerate(zip(self.weights, self.biases, strict=True)):
-            x = torch.baddbmm(bias, x, weight)
+            if torch.is_grad_enabled():
+                # inductor's backward of bmm + bias sums the bias gradient slowly; baddbmm's
+                # is fast, though its forward first copies the broadcast bias into the output
+                x = torch.baddbmm(bias, x, weight)
+            else:
+                # acting: compiled, the bias add fuses into the activation (5% off the step)
+                x = torch.bmm(x, weight) + bias
             if k < last:
                 x = elu(x)
         return x

@@ -20,24 +20,30 @@ class RunningNormalizer(nn.Module):
         self.clip, self.eps = clip, eps
         self.register_buffer("mean", torch.zeros(size))
         self.register_buffer("var", torch.ones(size))
-        self.register_buffer("count", torch.zeros((), dtype=torch.float64))
+        # [1], not 0-dim: torch.compile drops in-place updates of 0-dim CPU buffers
+        self.register_buffer("count", torch.zeros(1, dtype=torch.float64))
 
     @torch.no_grad()
     def update(self, x: torch.Tensor) -> None:
-        """Folds a batch [B, D] into the running statistics (parallel variance formula)."""
+        """Folds a batch [B, D] into the running statistics (parallel variance formula).
+        Tensor ops only, so it compiles into the rollout step without graph breaks."""
         batch = x.shape[0]
         if batch == 0:
             return
         var, mean = torch.var_mean(x, dim=0, unbiased=False)
-        total = float(self.count) + batch
-        ratio = batch / total
+        total = self.count + batch
+        ratio = (batch / total).to(x.dtype)
         delta = mean - self.mean
-        self.mean.add_(delta, alpha=ratio)
-        # in place: this runs every rollout step, where each separate op costs more than its math
-        self.var.mul_(1 - ratio).add_(var, alpha=ratio).addcmul_(
-            delta, delta, value=ratio * (1 - ratio)
-        )
-        self.count.fill_(total)
+        self.mean.addcmul_(delta, ratio)
+        self.var.mul_(1 - ratio).addcmul_(var, ratio).addcmul_(delta, delta * ratio * (1 - ratio))
+        self.count.copy_(total)
+
+    def _load_from_state_dict(self, state_dict, prefix, *args, **kwargs):
+        # checkpoints written before the count became [1] hold it 0-dim
+        key = prefix + "count"
+        if key in state_dict and state_dict[key].dim() == 0:
+            state_dict[key] = state_dict[key].reshape(1)
+        super()._load_from_state_dict(state_dict, prefix, *args, **kwargs)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return ((x - self.mean) / torch.sqrt(self.var + self.eps)).clamp(-self.clip, self.clip)

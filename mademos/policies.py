@@ -8,7 +8,6 @@ Combined by the env (summed or scattered), the shares give back exactly a.
 
 from __future__ import annotations
 
-import numpy as np
 import torch
 
 from mademos.algos.actors import Actor, CentralizedActor, DemosActor, LocalActors
@@ -66,12 +65,9 @@ class ActionSplitter:
             mean = mean.index_add(1, index, agent_means[agent])
         return mean
 
-    def split(
+    def shares(
         self, action: torch.Tensor, mean: torch.Tensor, agent_means: dict[str, torch.Tensor]
-    ) -> dict[str, np.ndarray]:
-        """{agent: [B, m_i]} numpy actions whose combination is `action` [B, n]."""
+    ) -> dict[str, torch.Tensor]:
+        """{agent: [B, m_i]} actions whose combination is `action` [B, n]."""
         noise = (action - mean) * self.share
-        return {
-            agent: (agent_means[agent] + noise[:, index]).cpu().numpy().astype(np.float64)
-            for agent, index in self.index.items()
-        }
+        return {agent: agent_means[agent] + noise[:, index] for agent, index in self.index.items()}

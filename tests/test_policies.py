@@ -30,6 +30,6 @@ def test_split_actions_combine_back_to_the_robot_action(mode, write_urdf):
     expected = env.actions.combine({a: m.numpy() for a, m in agent_means.items()}, 3)
     np.testing.assert_allclose(mean.numpy(), expected, atol=1e-6)  # same rule as the env
     action = mean + torch.randn(3, 3, generator=generator)
-    shares = splitter.split(action, mean, agent_means)
+    shares = {a: s.numpy() for a, s in splitter.shares(action, mean, agent_means).items()}
     np.testing.assert_allclose(env.actions.combine(shares, 3), action.numpy(), atol=1e-6)
     env.close()

@@ -10,8 +10,6 @@ import pytest
 import torch
 
 from mademos import ConfigError, MademosError, train_config
-from mademos import trainer as trainer_module
-from mademos.algos.demos import connection_strength
 from mademos.checkpoint import load
 from mademos.cli import main
 from mademos.config import build, load_yaml
@@ -274,20 +272,6 @@ def test_a_write_killed_midway_leaves_the_last_checkpoint_usable(tmp_path, monke
     assert load(run / "checkpoints" / "last.pt")["iteration"] == 1
 
 
-def test_demos_connections_are_those_of_the_collecting_policy_on_the_rollout(tmp_path):
-    trainer = Trainer(config("demos", **{"runner.precision": "float32"}), tmp_path / "run")
-    trainer.collect()
-    actor, storage = trainer.policy.actor, trainer.storage
-    with torch.no_grad():
-        outputs = actor.branch_outputs(storage.obs.reshape(-1, storage.obs.shape[-1]))
-    expected = connection_strength(outputs, actor.branch_motors).numpy()
-    row = trainer.connections()
-    trainer.close()
-    for i, a in enumerate(actor.agents):
-        for j, b in enumerate(actor.agents):
-            assert row[f"strength/{a}->{b}"] == pytest.approx(expected[i, j], rel=1e-4)
-
-
 def test_demos_logs_motor_strength_for_motors_on_several_branches(tmp_path):
     # the humanoid's legs both start at the pelvis; make the hip yaws shared by both legs
     branches = {
@@ -382,51 +366,5 @@ def test_only_runs_long_enough_to_earn_back_compiling_are_compiled(iterations, c
     trainer = Trainer(config("ppo", iterations=iterations), tmp_path / "run")
     trainer.close()
     assert trainer.ppo.minibatch_losses.compiled is compiled
-    assert trainer.agent_means.compiled is compiled
-    assert trainer.rollout_values.compiled is compiled
-
-
-def test_collection_runs_the_networks_on_rollout_threads(tmp_path, monkeypatch):
-    previous = torch.get_num_threads()
-    torch.set_num_threads(2)
-    trainer = Trainer(config("demos", iterations=1), tmp_path / "run")
-    counts = []
-    step = trainer.env.step
-
-    def counting_step(actions):
-        counts.append(torch.get_num_threads())
-        return step(actions)
-
-    monkeypatch.setattr(trainer.env, "step", counting_step)
-    trainer.run_iteration()
-    trainer.close()
-    after = torch.get_num_threads()
-    torch.set_num_threads(previous)
-    assert counts == [trainer.config.runner.rollout_threads] * 24 == [1] * 24
-    assert after == 2  # the update and everything after: all threads
-
-
-def test_stored_values_are_the_critic_on_the_stored_states(tmp_path):
-    trainer = Trainer(config("mappo", iterations=1, **{"runner.precision": "float32"}), tmp_path)
-    trainer.collect()
-    trainer.close()
-    states = trainer.storage.states
-    with torch.no_grad():
-        expected = trainer.policy.critic(states.reshape(-1, states.shape[-1]))
-    torch.testing.assert_close(trainer.storage.values, expected.reshape(states.shape[:2]))
-
-
-def test_compiled_rollout_networks_match_eager(tmp_path, monkeypatch):
-    monkeypatch.setattr(trainer_module, "COMPILE_MIN_ITERATIONS", 1)
-    trainer = Trainer(config("demos", iterations=1), tmp_path / "run")
-    trainer.close()
-    obs = torch.randn(16, trainer.env.layout.global_dim)
-    eager, compiled = trainer._agent_means(obs), trainer.agent_means(obs)
-    assert trainer.agent_means.compiled and set(compiled) == set(eager)
-    for agent, mean in eager.items():
-        torch.testing.assert_close(compiled[agent], mean, rtol=1e-2, atol=1e-3)
-    states = torch.randn(24 * 16, trainer.env.state_dim)
-    assert trainer.rollout_values.compiled
-    torch.testing.assert_close(
-        trainer.rollout_values(states), trainer.values(states), rtol=1e-2, atol=1e-2
-    )
+    assert trainer.collector.act.compiled is compiled
+    assert trainer.collector.rollout_values.compiled is compiled

@@ -54,11 +54,11 @@ def test_connection_strength_on_known_outputs():
 def test_connection_meter_over_steps_is_the_rollout_batch_mean():
     torch.manual_seed(0)
     steps = torch.randn(5, 7, 2, 3)  # [T, B, b, n]
-    meter = ConnectionMeter(MEMBERSHIP, p=2)
-    meter.add(torch.ones(7, 2, 3))  # from an earlier rollout: reset forgets it
+    meter = ConnectionMeter(MEMBERSHIP)
+    meter.add(torch.ones(2, 2), torch.ones(2, 3))  # from an earlier rollout: reset forgets it
     meter.reset()
     for outputs in steps:
-        meter.add(outputs)
+        meter.add(connection_strength(outputs, MEMBERSHIP, p=2), motor_strength(outputs))
     batch = steps.reshape(-1, 2, 3)
     assert torch.allclose(meter.strength(), connection_strength(batch, MEMBERSHIP, p=2))
     assert torch.allclose(meter.motor(), motor_strength(batch))

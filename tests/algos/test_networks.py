@@ -1,10 +1,11 @@
-"""The ELU used by every network: PyTorch's in eager mode, an exp-based fused form when compiled."""
+"""The networks' building blocks: the ELU (PyTorch's in eager mode, an exp-based fused form when
+compiled) and the grouped branch MLPs."""
 
 from __future__ import annotations
 
 import torch
 
-from mademos.algos.networks import _CompiledELU, elu
+from mademos.algos.networks import GroupedMLP, _CompiledELU, elu
 
 
 def test_compiled_form_matches_pytorch_elu_and_its_gradient():
@@ -30,3 +31,20 @@ def test_compiled_elu_is_the_fused_form():
     expected = torch.nn.functional.elu(x.detach())
     expected_grad = 2 * expected * torch.where(x.detach() > 0, 1.0, expected + 1)
     torch.testing.assert_close(x.grad, expected_grad, rtol=1e-5, atol=1e-6)
+
+
+def test_grouped_mlp_is_one_mlp_per_group_with_or_without_autograd():
+    torch.manual_seed(0)
+    net = GroupedMLP([3, 2], hidden=(8, 4), out_sizes=[2, 1])
+    x = torch.randn(2, 5, 3)
+    x[1, :, 2] = 0.0  # the second group's padding
+    with torch.no_grad():
+        acting = net(x)  # bmm + bias
+    training = net(x)  # baddbmm
+    torch.testing.assert_close(acting, training)
+    for g, width in enumerate((3, 2)):
+        h = x[g, :, :width]
+        for k, (weight, bias) in enumerate(zip(net.weights, net.biases, strict=True)):
+            h = h @ weight[g, : h.shape[1]] + bias[g]
+            h = torch.nn.functional.elu(h) if k < len(net.weights) - 1 else h
+        torch.testing.assert_close(training[g], h)

@@ -1,0 +1,298 @@
+"""Collecting a rollout: the current policy acts in the multi-agent env and fills the rollout
+storage, tracking each robot's episodes and, for DEMOS, the connection strengths on the way.
+
+Shapes: N robots, D global observation, S privileged state, n motors, b branches.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+import torch
+
+from mademos.algos.acceleration import Compiled, network_precision, torch_threads
+from mademos.algos.actors import DemosActor
+from mademos.algos.demos import (
+    ConnectionMeter,
+    connection_strength,
+    motor_strength,
+    relative_strength,
+)
+from mademos.algos.ppo import ActorCritic, PPOConfig
+from mademos.algos.storage import RolloutStorage
+from mademos.envs.multiagent import BatchedMultiAgentEnv
+from mademos.plots import connection_column
+from mademos.policies import ActionSplitter
+
+
+class EpisodeTracker:
+    """Per-robot returns and lengths; statistics of the episodes that ended this iteration."""
+
+    def __init__(self, num_envs: int):
+        self.returns = np.zeros(num_envs)
+        self.lengths = np.zeros(num_envs, dtype=np.int64)
+        self.clear()
+
+    def clear(self) -> None:
+        self.finished_returns: list[float] = []
+        self.finished_lengths: list[int] = []
+        self.fell = 0
+        self.timed_out = 0
+
+    def step(self, reward: np.ndarray, terminated: np.ndarray, truncated: np.ndarray) -> None:
+        self.returns += reward
+        self.lengths += 1
+        done = np.flatnonzero(terminated | truncated)
+        if len(done):
+            self.finished_returns += self.returns[done].tolist()
+            self.finished_lengths += self.lengths[done].tolist()
+            self.fell += int(terminated[done].sum())
+            self.timed_out += int((truncated[done] & ~terminated[done]).sum())
+            self.returns[done] = 0.0
+            self.lengths[done] = 0
+
+    def summary(self) -> dict[str, float]:
+        count = len(self.finished_returns)
+        nan = float("nan")
+        return {
+            "episodes": float(count),
+            "episode_return": float(np.mean(self.finished_returns)) if count else nan,
+            "episode_length": float(np.mean(self.finished_lengths)) if count else nan,
+            "fall_rate": self.fell / count if count else nan,
+            "timeout_rate": self.timed_out / count if count else nan,
+        }
+
+
+def gaussian_log_prob(noise: torch.Tensor, log_std: torch.Tensor) -> torch.Tensor:
+    """log N(mean + std * noise; mean, std) summed over motors: noise [N, n], log_std [n] -> [N].
+    From the noise itself, so no (action - mean) / std round trip."""
+    return -(0.5 * noise.square() + log_std).sum(dim=-1) - 0.5 * math.log(2 * math.pi) * len(
+        log_std
+    )
+
+
+class PolicyStep(NamedTuple):
+    """What the policy does in one rollout step.
+
+    Attributes:
+        obs: [N, D] normalized observations.
+        states: [N, S] normalized privileged states.
+        actions, means, stds: [N, n] the sampled robot action and its distribution.
+        log_probs: [N].
+        agent_actions: {agent: [N, m_i]} float64, the shares the env combines into `actions`.
+        strength, motor_strength: DEMOS's C [b, b] and S [b, n] of this step (else None).
+    """
+
+    obs: torch.Tensor
+    states: torch.Tensor
+    actions: torch.Tensor
+    means: torch.Tensor
+    stds: torch.Tensor
+    log_probs: torch.Tensor
+    agent_actions: dict[str, torch.Tensor]
+    strength: torch.Tensor | None
+    motor_strength: torch.Tensor | None
+
+
+class RolloutCollector:
+    """Acts with `policy` in `env` and fills `storage`, one iteration at a time.
+
+    Each step's whole policy pass (normalizer update, actor, sampling, the agents' shares,
+    DEMOS's strengths) is one function, compiled when `compile` is true: separately, its small
+    ops cost more in dispatch than in arithmetic.
+
+    Args:
+        env: the multi-agent env.
+        policy: the actor-critic, on `device`.
+        storage: the rollout storage it fills.
+        config: PPO hyperparameters (steps per env, gamma, lambda, the DEMOS p).
+        device: where the networks run.
+        bfloat16: matrix products in bfloat16.
+        compile: compile the step and the critic's pass over the rollout.
+        threads: torch CPU threads while collecting (0: leave as it is).
+
+    Attributes:
+        obs: [N, D] the current global observations.
+        episodes: the robots' episode statistics.
+    """
+
+    def __init__(
+        self,
+        env: BatchedMultiAgentEnv,
+        policy: ActorCritic,
+        storage: RolloutStorage,
+        config: PPOConfig,
+        device: torch.device,
+        bfloat16: bool,
+        compile: bool,
+        threads: int = 1,
+    ):
+        self.env, self.policy, self.storage, self.config = env, policy, storage, config
+        self.device, self.bfloat16, self.threads = device, bfloat16, threads
+        self.splitter = ActionSplitter(env, device)
+        self.episodes = EpisodeTracker(env.num_envs)
+        actor = policy.actor
+        self.connection_meter = (
+            ConnectionMeter(actor.branch_motors) if isinstance(actor, DemosActor) else None
+        )
+        self.act = Compiled(self._act, compile)
+        # compiled for the one pass over a whole rollout's states; other batches vary in size
+        self.rollout_values = Compiled(self.values, compile)
+        self.obs: np.ndarray = np.empty(0)
+
+    def reset(self, seed: int) -> None:
+        observations, _ = self.env.reset(seed=seed)
+        self.obs = self.env.merge(observations)
+
+    def collect(self) -> dict[str, float]:
+        """Fills the rollout storage; returns per-step means of the reward and its terms."""
+        steps = self.config.steps_per_env
+        sums: dict[str, float] = {}
+        self.episodes.clear()
+        if self.connection_meter is not None:
+            self.connection_meter.reset()
+        with torch_threads(self.threads):
+            for _ in range(steps):
+                self._rollout_step(sums)
+        # the critic does not change during a rollout: one pass over all its states
+        states = self.storage.states
+        values = self.rollout_values(states.reshape(-1, states.shape[-1]))
+        self.storage.values.copy_(values.reshape(states.shape[:2]))
+        state = torch.as_tensor(self.env.state(), device=self.device)
+        last_values = self.values(self.policy.state_normalizer(state))
+        self.storage.finish(last_values, self.config.gamma, self.config.lam)
+        return {name: total / steps for name, total in sums.items()}
+
+    def _act(self, obs: torch.Tensor, state: torch.Tensor, noise: torch.Tensor) -> PolicyStep:
+        """The policy's step from raw observations [N, D], states [N, S] and standard normal
+        noise [N, n]; folds the batch into the normalizers first."""
+        policy = self.policy
+        with torch.no_grad():
+            policy.update_normalizers(obs, state)
+            obs_n, state_n = policy.normalize(obs, state)
+            with network_precision(self.device, self.bfloat16):
+                agent_means = {a: m.float() for a, m in policy.actor.agent_means(obs_n).items()}
+            mean = self.splitter.combine(agent_means)
+            log_std = policy.actor.log_std
+            std = log_std.exp().expand_as(mean)
+            action = mean + std * noise
+            shares = self.splitter.shares(action, mean, agent_means)
+            strength = motors = None
+            if self.connection_meter is not None:
+                outputs = torch.stack(list(agent_means.values()), dim=1)
+                membership = self.connection_meter.membership
+                strength = connection_strength(outputs, membership, self.config.demos_p)
+                motors = motor_strength(outputs)
+            return PolicyStep(
+                obs_n,
+                state_n,
+                action,
+                mean,
+                std,
+                gaussian_log_prob(noise, log_std),
+                {a: share.double() for a, share in shares.items()},
+                strength,
+                motors,
+            )
+
+    def _rollout_step(self, sums: dict[str, float]) -> None:
+        """Acts with the current policy for one control step of every robot and stores it."""
+        env = self.env
+        obs = torch.as_tensor(self.obs, dtype=torch.float32, device=self.device)
+        state = torch.as_tensor(env.state(), dtype=torch.float32, device=self.device)
+        noise = torch.randn(obs.shape[0], env.robot.num_motors, device=self.device)
+        step = self.act(obs, state, noise)
+        if self.connection_meter is not None:
+            self.connection_meter.add(step.strength, step.motor_strength)
+        observations, rewards, terminations, truncations, infos = env.step(
+            {agent: share.cpu().numpy() for agent, share in step.agent_actions.items()}
+        )
+        agent = env.agents[0]
+        reward, info = rewards[agent], infos[agent]
+        terminated, truncated = terminations[agent], truncations[agent]
+        self.episodes.step(reward, terminated, truncated)
+        bootstrapped = reward + self._timeout_values(info, terminated, truncated)
+        self.storage.add(
+            obs=step.obs,
+            states=step.states,
+            actions=step.actions,
+            means=step.means,
+            stds=step.stds,
+            log_probs=step.log_probs,
+            rewards=torch.as_tensor(bootstrapped, dtype=torch.float32, device=self.device),
+            dones=torch.as_tensor(terminated | truncated, dtype=torch.float32, device=self.device),
+        )
+        self.obs = env.merge(observations)
+        self._accumulate(sums, reward, info)
+
+    def values(self, states: torch.Tensor) -> torch.Tensor:
+        """V(s) [B] (float32) from normalized privileged states [B, S]."""
+        with torch.no_grad(), network_precision(self.device, self.bfloat16):
+            return self.policy.critic(states).float()
+
+    def _timeout_values(
+        self, info: dict, terminated: np.ndarray, truncated: np.ndarray
+    ) -> np.ndarray:
+        """gamma * V(final state) for robots whose episode was cut by the time limit: the
+        return continues past a timeout, so it is bootstrapped rather than ended."""
+        extra = np.zeros(len(terminated))
+        if "done_ids" not in info:
+            return extra
+        ids = info["done_ids"]
+        cut = truncated[ids] & ~terminated[ids]
+        if cut.any():
+            final = torch.as_tensor(info["final_state"][cut], device=self.device)
+            values = self.values(self.policy.state_normalizer(final)).cpu().numpy()
+            extra[ids[cut]] = self.config.gamma * values
+        return extra
+
+    @staticmethod
+    def _accumulate(sums: dict[str, float], reward: np.ndarray, info: dict) -> None:
+        values = {
+            "reward": reward.mean(),
+            "forward_velocity": info["forward_velocity"].mean(),
+            "target_velocity": info["target_velocity"].mean(),
+            "diverged": float(info["diverged"]),
+            **{f"reward/{k}": v.mean() for k, v in info["reward_terms"].items()},
+        }
+        if "terrain_level" in info:
+            values["terrain_level"] = info["terrain_level"].mean()
+        for name, value in values.items():
+            sums[name] = sums.get(name, 0.0) + float(value)
+
+    def connections(self) -> dict[str, float]:
+        """DEMOS, over the last rollout and the policy that collected it: C_ij
+        (`strength/i->j`), C_ij / C_jj (`connection/i->j`, i != j) and, for motors on several
+        branches, S_im (`motor_strength/i->m`)."""
+        meter, actor = self.connection_meter, self.policy.actor
+        if meter is None:
+            return {}
+        strength = meter.strength()
+        relative = relative_strength(strength).cpu().numpy()
+        motors = meter.motor().cpu().numpy()
+        strength = strength.cpu().numpy()
+        agents, names = actor.agents, self.env.robot.motors
+        shared = np.flatnonzero(actor.branch_motors.sum(dim=0).cpu().numpy() > 1)
+        row = {
+            f"strength/{a}->{b}": float(strength[i, j])
+            for i, a in enumerate(agents)
+            for j, b in enumerate(agents)
+        }
+        row.update(
+            {
+                connection_column(a, b): float(relative[i, j])
+                for i, a in enumerate(agents)
+                for j, b in enumerate(agents)
+                if i != j
+            }
+        )
+        row.update(
+            {
+                f"motor_strength/{a}->{names[m]}": float(motors[i, m])
+                for i, a in enumerate(agents)
+                for m in shared
+            }
+        )
+        return row
