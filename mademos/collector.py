@@ -202,7 +202,9 @@ class RolloutCollector:
         env = self.env
         obs = torch.as_tensor(self.obs, dtype=torch.float32, device=self.device)
         state = torch.as_tensor(env.state(), dtype=torch.float32, device=self.device)
-        noise = torch.randn(obs.shape[0], env.robot.num_motors, device=self.device)
+        # drawn on the CPU whatever the device: the checkpoint keeps the CPU generator's state,
+        # so a resumed run continues the same noise, and a GPU run samples what a CPU run would
+        noise = torch.randn(obs.shape[0], env.robot.num_motors).to(self.device)
         step = self.act(obs, state, noise)
         if self.connection_meter is not None:
             self.connection_meter.add(step.strength, step.motor_strength)
