@@ -160,8 +160,7 @@ class RolloutCollector:
         states = self.storage.states
         values = self.rollout_values(states.reshape(-1, states.shape[-1]))
         self.storage.values.copy_(values.reshape(states.shape[:2]))
-        state = torch.as_tensor(self.env.state(), device=self.device)
-        last_values = self.values(self.policy.state_normalizer(state))
+        last_values = self._values_of_raw_states(self.env.state())
         self.storage.finish(last_values, self.config.gamma, self.config.lam)
         return {name: total / steps for name, total in sums.items()}
 
@@ -234,6 +233,12 @@ class RolloutCollector:
         with torch.no_grad(), network_precision(self.device, self.bfloat16):
             return self.policy.critic(states).float()
 
+    def _values_of_raw_states(self, states: np.ndarray) -> torch.Tensor:
+        """V(s) [B] from privileged states [B, S] as the env gives them (not yet normalized)."""
+        return self.values(
+            self.policy.state_normalizer(torch.as_tensor(states, device=self.device))
+        )
+
     def _timeout_values(
         self, info: dict, terminated: np.ndarray, truncated: np.ndarray
     ) -> np.ndarray:
@@ -245,8 +250,7 @@ class RolloutCollector:
         ids = info["done_ids"]
         cut = truncated[ids] & ~terminated[ids]
         if cut.any():
-            final = torch.as_tensor(info["final_state"][cut], device=self.device)
-            values = self.values(self.policy.state_normalizer(final)).cpu().numpy()
+            values = self._values_of_raw_states(info["final_state"][cut]).cpu().numpy()
             extra[ids[cut]] = self.config.gamma * values
         return extra
 

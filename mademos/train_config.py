@@ -42,10 +42,10 @@ class RunnerConfig:
         precision: the networks' matrix products: `float32`, `bfloat16` (parameters, losses
             and the optimizer stay float32) or `auto`: bfloat16 where the hardware has it (a
             GPU with bfloat16, a CPU with AMX or AVX512-BF16), float32 elsewhere.
-        compile: compute the PPO losses with their backward, and the rollout's action means,
-            with torch.compile, in runs of at least `COMPILE_MIN_ITERATIONS` iterations
-            (compiling takes about 15 s once, which shorter runs do not earn back); falls back
-            to eager PyTorch if compiling fails.
+        compile: compute the PPO losses with their backward, each rollout step's policy pass
+            and the critic's pass over the rollout with torch.compile, in runs of at least
+            `COMPILE_MIN_ITERATIONS` iterations (compiling takes about 15 s once, which shorter
+            runs do not earn back); falls back to eager PyTorch if compiling fails.
         progress: show a progress bar.
     """
 
