@@ -29,8 +29,11 @@ class TerrainConfig:
         horizontal_scale: heightfield cell size [m].
         platform: side of the flat start platform in each tile's centre [m].
         max_slope: slope gradient at difficulty 1 (rise over run).
+        min_rough: rough-ground amplitude at difficulty 0 [m].
         max_rough: rough-ground amplitude at difficulty 1 [m] (heights in ±amplitude).
         rough_cell: horizontal size of one rough-ground bump [m].
+        min_step: stair height at difficulty 0 [m]; the first row's stairs, so a small robot
+            needs a lower value than legged_gym's 5 cm.
         max_step: stair height at difficulty 1 [m].
         step_width: stair tread [m].
         init_level_max: highest row a robot may start on.
@@ -43,8 +46,10 @@ class TerrainConfig:
     horizontal_scale: float = 0.05
     platform: float = 2.0
     max_slope: float = 0.4
+    min_rough: float = 0.01
     max_rough: float = 0.06
     rough_cell: float = 0.2
+    min_step: float = 0.05
     max_step: float = 0.15
     step_width: float = 0.35
     init_level_max: int = 3
@@ -58,6 +63,9 @@ class TerrainConfig:
             raise ValueError("the terrain needs at least one level and one tile type")
         if not 0 < self.horizontal_scale < self.tile_size:
             raise ValueError("horizontal_scale must be positive and smaller than tile_size")
+        for low, high in (("min_step", "max_step"), ("min_rough", "max_rough")):
+            if not 0 <= getattr(self, low) <= getattr(self, high):
+                raise ValueError(f"need 0 <= {low} <= {high}")
 
 
 class Terrain:
@@ -110,9 +118,9 @@ class Terrain:
         if kind == "slope_down":
             return -c.max_slope * difficulty * out
         if kind in ("stairs_up", "stairs_down"):
-            step = (0.05 + (c.max_step - 0.05) * difficulty) * np.ceil(out / c.step_width)
+            step = (c.min_step + (c.max_step - c.min_step) * difficulty) * np.ceil(out / c.step_width)
             return step if kind == "stairs_up" else -step
-        amplitude = 0.01 + (c.max_rough - 0.01) * difficulty
+        amplitude = c.min_rough + (c.max_rough - c.min_rough) * difficulty
         coarse = max(1, round(c.rough_cell / c.horizontal_scale))
         n = -(-self.cells // coarse)
         bumps = rng.uniform(-amplitude, amplitude, size=(n, n))

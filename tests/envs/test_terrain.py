@@ -51,6 +51,19 @@ def test_stairs_are_steps_of_the_configured_height():
     assert tile_heights(terrain, 2, 1).max() == 0.0
 
 
+def test_stair_height_grows_from_min_step_to_max_step():
+    terrain = small(types=["stairs_up"], min_step=0.02, max_step=0.08)
+    for level, height in enumerate([0.02, 0.05, 0.08]):
+        steps = np.unique(np.round(tile_heights(terrain, level, 0), 6))
+        np.testing.assert_allclose(np.diff(steps), height)
+
+
+def test_rough_amplitude_at_level_zero_is_min_rough():
+    terrain = small(types=["rough"], min_rough=0.004)
+    rough = tile_heights(terrain, 0, 0)
+    assert 0.003 < np.abs(rough).max() <= 0.004
+
+
 def test_rough_ground_is_bounded_random_up_down():
     terrain = small(types=["rough"])
     rough = tile_heights(terrain, 2, 0)
@@ -90,3 +103,9 @@ def test_mujoco_heightfield_matches_height_at():
 def test_unknown_tile_type_is_refused():
     with pytest.raises(ValueError, match="unknown tile types"):
         TerrainConfig(types=["lava"])
+
+
+@pytest.mark.parametrize("bounds", [{"min_step": 0.2}, {"min_rough": -0.01}])
+def test_minimum_above_maximum_or_negative_is_refused(bounds):
+    with pytest.raises(ValueError, match="need 0 <="):
+        TerrainConfig(**bounds)
