@@ -1,9 +1,12 @@
-"""Heightfield terrain: a grid of tiles, one row per difficulty level, one column per type.
+"""Heightfield terrain: a grid of tiles, one row per difficulty level, one column per type,
+inside a flat border.
 
 Tile types follow the paper (up-slopes, down-slopes, random rough up-down ground) plus stairs.
 Each tile is a square with a flat platform in its centre where robots start; the terrain around
 it rises (`slope_up`, `stairs_up`), falls (`slope_down`, `stairs_down`) or is rough (`rough`),
-more steeply in higher rows.
+more steeply in higher rows. As in legged_gym's pyramids, every tile's outer edge is at height
+0, so a robot that walks off its tile meets the next one without a cliff: a rising tile's
+platform is sunk into a pit, a falling tile's raised on a hill.
 """
 
 from __future__ import annotations
@@ -37,6 +40,8 @@ class TerrainConfig:
         max_step: stair height at difficulty 1 [m].
         step_width: stair tread [m].
         init_level_max: highest row a robot may start on.
+        border: width of the flat ground around the grid [m], so that robots walking out of
+            the outer tiles stay on the ground.
         seed: seed of the rough ground.
     """
 
@@ -53,6 +58,7 @@ class TerrainConfig:
     max_step: float = 0.15
     step_width: float = 0.35
     init_level_max: int = 3
+    border: float = 8.0
     seed: int = 0
 
     def __post_init__(self):
@@ -63,6 +69,8 @@ class TerrainConfig:
             raise ValueError("the terrain needs at least one level and one tile type")
         if not 0 < self.horizontal_scale < self.tile_size:
             raise ValueError("horizontal_scale must be positive and smaller than tile_size")
+        if self.border < 0:
+            raise ValueError("border must be at least 0")
         for low, high in (("min_step", "max_step"), ("min_rough", "max_rough")):
             if not 0 <= getattr(self, low) <= getattr(self, high):
                 raise ValueError(f"need 0 <= {low} <= {high}")
@@ -79,17 +87,19 @@ class Terrain:
     def __init__(self, config: TerrainConfig):
         self.config = config
         self.cells = round(config.tile_size / config.horizontal_scale)
+        border = round(config.border / config.horizontal_scale)
         rows, cols = config.levels, len(config.types)
         rng = np.random.default_rng(config.seed)
-        heights = np.zeros((rows * self.cells + 1, cols * self.cells + 1))
+        heights = np.zeros((rows * self.cells + 1 + 2 * border, cols * self.cells + 1 + 2 * border))
         self.origins = np.zeros((rows, cols, 3))
         for level in range(rows):
             difficulty = level / max(rows - 1, 1)
             for col, kind in enumerate(config.types):
                 tile = self.tile(kind, difficulty, rng)
-                i0, j0 = level * self.cells, col * self.cells
+                i0, j0 = border + level * self.cells, border + col * self.cells
                 heights[i0 : i0 + self.cells, j0 : j0 + self.cells] = tile
                 centre = (np.array([col, level]) + 0.5) * config.tile_size
+                centre += border * config.horizontal_scale
                 self.origins[level, col] = [
                     centre[0],
                     centre[1],
@@ -106,20 +116,22 @@ class Terrain:
         return (nx - 1) * self.config.horizontal_scale, (ny - 1) * self.config.horizontal_scale
 
     def tile(self, kind: str, difficulty: float, rng: np.random.Generator) -> np.ndarray:
-        """Heights [cells, cells] of one tile; its centre platform is at height 0."""
+        """Heights [cells, cells] of one tile: 0 at its outer edge (rough ground: within
+        ±amplitude of 0), its centre platform flat."""
         c = self.config
         coords = (np.arange(self.cells) + 0.5) * c.horizontal_scale - c.tile_size / 2
         # distance outside the platform, in the max norm: a square pyramid of slope or steps
         out = np.maximum(
             np.maximum(np.abs(coords)[None, :], np.abs(coords)[:, None]) - c.platform / 2, 0
         )
-        if kind == "slope_up":
-            return c.max_slope * difficulty * out
-        if kind == "slope_down":
-            return -c.max_slope * difficulty * out
-        if kind in ("stairs_up", "stairs_down"):
-            step = (c.min_step + (c.max_step - c.min_step) * difficulty) * np.ceil(out / c.step_width)
-            return step if kind == "stairs_up" else -step
+        if kind in ("slope_up", "slope_down", "stairs_up", "stairs_down"):
+            if kind.startswith("slope"):
+                rise = c.max_slope * difficulty * out
+            else:
+                step = c.min_step + (c.max_step - c.min_step) * difficulty
+                rise = step * np.ceil(out / c.step_width)
+            rise = rise - rise.max()
+            return rise if kind.endswith("_up") else -rise
         amplitude = c.min_rough + (c.max_rough - c.min_rough) * difficulty
         coarse = max(1, round(c.rough_cell / c.horizontal_scale))
         n = -(-self.cells // coarse)

@@ -8,22 +8,40 @@ import pytest
 
 from mademos.envs.terrain import Terrain, TerrainConfig
 
+BORDER = 40  # cells: 2 m at the default 5 cm
+
 
 def small(**kw) -> Terrain:
-    return Terrain(TerrainConfig(levels=3, tile_size=4.0, platform=1.0, **kw))
+    return Terrain(TerrainConfig(levels=3, tile_size=4.0, platform=1.0, border=2.0, **kw))
 
 
 def tile_heights(terrain: Terrain, level: int, col: int) -> np.ndarray:
     c = terrain.cells
-    return terrain.heights[level * c : (level + 1) * c, col * c : (col + 1) * c]
+    i0, j0 = BORDER + level * c, BORDER + col * c
+    return terrain.heights[i0 : i0 + c, j0 : j0 + c]
 
 
-def test_grid_shape_and_origins():
+def test_grid_shape_origins_and_flat_border():
     terrain = small()
-    assert terrain.heights.shape == (3 * 80 + 1, 5 * 80 + 1)
-    assert terrain.size == pytest.approx((20.0, 12.0))
-    np.testing.assert_allclose(terrain.origins[1, 2, :2], [10.0, 6.0])
-    np.testing.assert_allclose(terrain.origins[..., 2], 0.0)  # platforms sit at height 0
+    assert terrain.heights.shape == (3 * 80 + 1 + 2 * BORDER, 5 * 80 + 1 + 2 * BORDER)
+    assert terrain.size == pytest.approx((24.0, 16.0))
+    np.testing.assert_allclose(terrain.origins[1, 2, :2], [12.0, 8.0])
+    for level in range(3):
+        for col in range(5):
+            centre = tile_heights(terrain, level, col)[40, 40]
+            assert terrain.origins[level, col, 2] == centre
+    inner = terrain.heights[BORDER:-BORDER, BORDER:-BORDER]
+    assert np.abs(terrain.heights).sum() == pytest.approx(np.abs(inner).sum())
+
+
+def test_tiles_meet_at_height_zero():
+    terrain = small(types=["slope_up", "slope_down", "stairs_up", "stairs_down"])
+    for col, kind in enumerate(terrain.config.types):
+        tile = tile_heights(terrain, 2, col)
+        edges = np.concatenate([tile[0], tile[-1], tile[:, 0], tile[:, -1]])
+        np.testing.assert_allclose(edges, 0.0, atol=1e-12, err_msg=kind)
+    up, down = terrain.origins[2, [0, 2], 2], terrain.origins[2, [1, 3], 2]
+    assert np.all(up < 0) and np.all(down > 0)  # pits for rising tiles, hills for falling ones
 
 
 def test_level_zero_is_nearly_flat_and_difficulty_grows():
@@ -38,9 +56,11 @@ def test_slopes_rise_or_fall_at_the_configured_gradient():
     terrain = small(types=["slope_up", "slope_down"])
     up, down = tile_heights(terrain, 2, 0), tile_heights(terrain, 2, 1)
     # from the platform edge (0.5 m) to the tile edge (2 m): 1.5 m at gradient 0.4
-    assert up.max() == pytest.approx(0.4 * (1.5 - 0.025), abs=1e-9)
-    assert down.min() == pytest.approx(-0.4 * (1.5 - 0.025), abs=1e-9)
-    assert up.min() == 0.0 and down.max() == 0.0
+    assert up.min() == pytest.approx(-0.4 * (1.5 - 0.025), abs=1e-9)
+    assert down.max() == pytest.approx(0.4 * (1.5 - 0.025), abs=1e-9)
+    assert up.max() == 0.0 and down.min() == 0.0
+    row = up[40, 40:]  # from the platform outwards
+    assert np.all(np.diff(row) >= 0)
 
 
 def test_stairs_are_steps_of_the_configured_height():
@@ -48,7 +68,7 @@ def test_stairs_are_steps_of_the_configured_height():
     up = tile_heights(terrain, 2, 0)
     levels = np.unique(np.round(up, 6))
     np.testing.assert_allclose(np.diff(levels), 0.15)
-    assert tile_heights(terrain, 2, 1).max() == 0.0
+    assert up.max() == 0.0 and tile_heights(terrain, 2, 1).min() == 0.0
 
 
 def test_stair_height_grows_from_min_step_to_max_step():
@@ -69,7 +89,7 @@ def test_rough_ground_is_bounded_random_up_down():
     rough = tile_heights(terrain, 2, 0)
     assert rough.min() < -0.03 and rough.max() > 0.03
     assert np.abs(rough).max() <= 0.06
-    assert np.all(rough[38:42, 38:42] == 0.0)  # the start platform stays flat
+    assert np.all(rough[38:42, 38:42] == 0.0)  # the start platform stays flat at 0
 
 
 def test_height_at_interpolates_between_grid_points():
@@ -91,7 +111,7 @@ def test_mujoco_heightfield_matches_height_at():
     body.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.05, 0, 0])
     model = spec.compile()
     data = mujoco.MjData(model)
-    for xy in [(3.3, 1.7), (6.8, 9.1), (1.0, 10.5)]:
+    for xy in [(5.3, 3.7), (8.8, 11.1), (3.0, 12.5)]:  # on tiles, clear of step edges
         mujoco.mj_resetData(model, data)
         data.qpos[:3] = [*xy, 1.0]
         for _ in range(1000):
