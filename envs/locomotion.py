@@ -149,11 +149,17 @@ class LocomotionEnv:
     def reset(
         self, seed: int | None = None, options: dict | None = None
     ) -> tuple[np.ndarray, dict]:
-        """Resets every robot. Returns (obs [N, D], info)."""
+        """Resets every robot. Returns (obs [N, D], info).
+
+        `options={"terrain_level": L}` starts every robot on terrain row L (evaluation by
+        difficulty); the curriculum moves them as usual afterwards."""
+        level = (options or {}).get("terrain_level")
         if seed is not None:
             self.rng = np.random.default_rng(seed)
             if self.curriculum is not None:
                 self.curriculum.reseed(self.rng)
+        if level is not None:
+            self._start_on_level(level)
         if seed is not None or not self._randomized:
             dr = self.config.domain_rand
             self.sim.randomize_variants(self.rng, dr.friction_range, dr.added_mass_range)
@@ -213,6 +219,15 @@ class LocomotionEnv:
         self.sim.close()
 
     # -- resets ------------------------------------------------------------------------------
+
+    def _start_on_level(self, level: int) -> None:
+        if self.curriculum is None:
+            raise ValueError("terrain_level needs an env with a terrain curriculum")
+        if not 0 <= level <= self.curriculum.max_level:
+            raise ValueError(
+                f"terrain_level must be in 0..{self.curriculum.max_level}, got {level}"
+            )
+        self.curriculum.levels[:] = level
 
     def reset_robots(self, ids: np.ndarray) -> None:
         """Puts robots `ids` [K] back at the start of an episode: on their tile, standing,

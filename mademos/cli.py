@@ -115,7 +115,7 @@ def eval_command(args: argparse.Namespace) -> None:
     from mademos.run import evaluate, load_run
 
     run = load_run(args.run_dir, args.checkpoint)
-    result = evaluate(run, num_envs=args.num_envs, seed=args.seed)
+    result = evaluate(run, num_envs=args.num_envs, seed=args.seed, terrain_level=args.terrain_level)
     result.update(run.checkpoint)
     print(
         json.dumps(result, indent=2)
@@ -215,6 +215,12 @@ def build_parser() -> argparse.ArgumentParser:
     evaluation.add_argument("--checkpoint", default="last", help="last, or an iteration number")
     evaluation.add_argument("--num-envs", type=positive_int, default=64)
     evaluation.add_argument("--seed", type=int, default=1)
+    evaluation.add_argument(
+        "--terrain-level",
+        type=int,
+        metavar="ROW",
+        help="start every robot on this terrain row (default: the curriculum's starting rows)",
+    )
     evaluation.add_argument("--json", action="store_true")
     evaluation.set_defaults(run=eval_command)
 

@@ -119,9 +119,11 @@ def evaluate(
     num_envs: int = 64,
     seconds: float | None = None,
     seed: int = 1,
+    terrain_level: int | None = None,
     **env_overrides: Any,
 ) -> dict[str, float]:
-    """Runs the deterministic policy for one episode (or `seconds`) on `num_envs` robots.
+    """Runs the deterministic policy for one episode (or `seconds`) on `num_envs` robots,
+    started on the curriculum's starting rows or, with `terrain_level`, all on that row.
 
     Returns the mean forward velocity over the steps robots were up, the target velocity, the
     fraction of robots that reached the end without falling, and the mean return.
@@ -129,7 +131,11 @@ def evaluate(
     multi = run.make_env(num_envs, **env_overrides)
     env = multi.env  # robot-level actions: the policy already sums the agents' outputs
     try:
-        obs, _ = env.reset(seed=seed)
+        options = None if terrain_level is None else {"terrain_level": terrain_level}
+        try:
+            obs, _ = env.reset(seed=seed, options=options)
+        except ValueError as err:
+            raise MademosError(f"env '{run.config.env}': {err}") from err
         steps = env.max_episode_steps if seconds is None else round(seconds / env.dt)
         fell = np.zeros(num_envs, dtype=bool)
         velocity, returns, alive_steps = np.zeros(num_envs), np.zeros(num_envs), np.zeros(num_envs)

@@ -13,7 +13,7 @@ from mademos import ConfigError, MademosError, train_config
 from mademos.checkpoint import load
 from mademos.cli import main
 from mademos.config import build, load_yaml
-from mademos.run import load_run
+from mademos.run import evaluate, load_run
 from mademos.train_config import COMPILE_MIN_ITERATIONS
 from mademos.trainer import Trainer
 
@@ -150,6 +150,14 @@ def test_load_run_gives_a_deterministic_masked_policy(tmp_path):
     loaded.actor_critic.actor.mask[:] = 0.0
     np.testing.assert_array_equal(loaded.policy(obs), 0.0)
     env.close()
+
+
+def test_evaluating_a_flat_run_on_a_terrain_row_fails_clearly(tmp_path, capsys):
+    run = trained_run(tmp_path / "run", "ppo")
+    with pytest.raises(MademosError, match="env 'quadruped_flat': terrain_level needs"):
+        evaluate(load_run(run), num_envs=2, seconds=0.1, terrain_level=1)
+    assert main(["eval", str(run), "--num-envs", "2", "--terrain-level", "1"]) == 2
+    assert "terrain curriculum" in capsys.readouterr().err
 
 
 def test_exported_agent_policy_uses_only_its_own_observation(tmp_path):

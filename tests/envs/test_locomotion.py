@@ -266,3 +266,18 @@ def test_random_commands_are_resampled_on_schedule():
     low, high = env.config.commands.vx_range
     assert ((env.command[:, 0] >= low) & (env.command[:, 0] <= high)).all()
     env.close()
+
+
+def test_reset_can_start_every_robot_on_one_terrain_row():
+    env = make("quadruped_terrain", num_envs=6, seed=0, terrain={"levels": 3, "tile_size": 4.0})
+    env.reset(seed=0, options={"terrain_level": 2})
+    assert env.curriculum.levels.tolist() == [2] * 6
+    np.testing.assert_allclose(env.origins, env.terrain.origins[2, env.curriculum.types])
+    with pytest.raises(ValueError, match=r"terrain_level must be in 0\.\.2, got 3"):
+        env.reset(seed=0, options={"terrain_level": 3})
+    env.close()
+
+
+def test_terrain_level_on_a_flat_env_is_refused(quadruped):
+    with pytest.raises(ValueError, match="needs an env with a terrain curriculum"):
+        quadruped.reset(options={"terrain_level": 0})
