@@ -126,5 +126,11 @@ def resolve(
         data = merge(data, load_yaml(Path(config_path)))
     data = merge(data, {"algo": algo, "env": env})
     data = set_dotted(data, {k: v for k, v in (flags or {}).items() if v is not None})
+    for key in assignments or {}:
+        if key.startswith("env."):
+            raise ConfigError(
+                f"--set {key}: 'env' is the env's name; its values are under env_config "
+                f"(--set env_config.{key[4:]}=...)"
+            )
     data = set_dotted(data, assignments or {})
     return build(TrainConfig, data, where="config")

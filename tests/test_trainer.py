@@ -207,6 +207,8 @@ def test_a_failing_logger_never_stops_training(tmp_path, monkeypatch):
         (["--set", "ppo.learning_rate=-1e-3"], "learning_rate must be positive"),
         (["--set", "ppo.lerning_rate=1e-3"], "unknown key 'lerning_rate'"),
         (["--set", "env_config.sim.substeps=0"], "substeps"),
+        (["--set", "env.terrain.min_step=0.02"], "--set env_config.terrain.min_step=..."),
+        (["--set", "env_config.terrain.min_step=0.5"], "need 0 <= min_step <= max_step"),
         (["--set", "runner.precision=float16"], "precision must be one of"),
         (["--set", "runner.rollout_threads=-1"], "rollout_threads must be at least 0"),
     ],
