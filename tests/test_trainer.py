@@ -15,7 +15,7 @@ from mademos.cli import main
 from mademos.config import build, load_yaml
 from mademos.run import evaluate, load_run
 from mademos.train_config import COMPILE_MIN_ITERATIONS
-from mademos.trainer import Trainer
+from mademos.trainer import Trainer, pick_device
 
 EASY = {"env_config.episode_length_s": 5.0}
 TIMING = {"steps_per_s", "collect_s", "update_s"}
@@ -220,6 +220,22 @@ def test_bad_configs_fail_clearly_before_any_work(args, message, tmp_path, capsy
     assert exit_info.value.code == 2
     assert message in capsys.readouterr().err
     assert not (tmp_path / "r" / "checkpoints").exists()
+
+
+def test_auto_device_is_the_gpu_when_one_is_present(monkeypatch):
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: True)
+    assert pick_device("auto") == torch.device("cuda")
+    assert pick_device("cpu") == torch.device("cpu")
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: False)
+    assert pick_device("auto") == torch.device("cpu")
+
+
+@pytest.mark.skipif(torch.cuda.is_available(), reason="asks for a GPU where there is none")
+def test_asking_for_a_missing_gpu_fails_before_any_work(tmp_path, capsys):
+    code = main(["train", "--run-dir", str(tmp_path / "r"), "--set", "runner.device=cuda"])
+    assert code == 2
+    assert "runner.device is 'cuda' but no GPU is available" in capsys.readouterr().err
+    assert not (tmp_path / "r").exists()
 
 
 def test_resume_directory_from_another_env_is_refused(tmp_path, capsys):
