@@ -1,9 +1,10 @@
 """Building a MuJoCo model from a `Robot` with `mujoco.MjSpec`.
 
 MuJoCo's own URDF importer drops actuators, fixes the base and fails on `package://` paths, DAE
-meshes and invalid inertias, so the model is built here link by link: a free-floating base,
-one position actuator per motor, joint limits, ground, contact filtering, the sensors the tasks
-read, and the standing pose as keyframe 0 (`home`).
+and ASCII STL meshes and invalid inertias, so the model is built here link by link: a
+free-floating base, one position actuator per motor, joint limits, mimic joints held to their
+leaders, ground, contact filtering, the sensors the tasks read, and the standing pose as
+keyframe 0 (`home`).
 """
 
 from __future__ import annotations
@@ -11,20 +12,23 @@ from __future__ import annotations
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import mujoco
 import numpy as np
 import trimesh
 import yourdfpy
 
+from mademos.branches import depth_first
 from mademos.errors import UrdfError
 from mademos.robot import Robot
-from mademos.urdf import UrdfWarning, repaired_inertial
+from mademos.urdf import ACTUATED_TYPES, UrdfWarning, repaired_inertial
 
-MUJOCO_MESH_FORMATS = (".stl", ".obj", ".msh")
+MUJOCO_MESH_FORMATS = (".stl", ".obj", ".msh")  # MuJoCo reads only binary STL
 GROUND = "ground"
 HOME = "home"
 STUCK_PREFIX = "stuck_"  # joint equalities that hold a motor still (motor_stuck malfunction)
+MIMIC_PREFIX = "mimic_"  # joint equalities that make a mimic joint follow its leader
 # Contact bits: robot geoms touch the ground always, each other only with self-collision on.
 GROUND_BITS = (1, 0)  # (contype, conaffinity)
 ROBOT_BITS = (0, 1)
@@ -80,7 +84,8 @@ def build_spec(
     """The robot, its ground and sensors as an `MjSpec`, before the home keyframe.
 
     Each motor also gets an inactive joint equality `stuck_<motor>`, so that a stuck motor can
-    be simulated at run time by switching it on, without rebuilding the model.
+    be simulated at run time by switching it on, without rebuilding the model. Each mimic joint
+    gets an active joint equality `mimic_<joint>` to its leader.
 
     Args:
         robot: the parsed robot.
@@ -102,7 +107,16 @@ def build_spec(
     root = spec.worldbody.add_body(name=robot.root, pos=[0, 0, 1.0])
     root.add_freejoint(name="root")
     root.add_site(name="imu", pos=[0, 0, 0])
-    _add_link(robot, robot.urdf.link_map[robot.root], root, config, meshes)
+    _add_links(robot, root, config, meshes)
+    for mimic in robot.mimics.values():
+        # MuJoCo's joint equality: joint1 = polycoef[0] + polycoef[1] * joint2 (qpos0 = 0)
+        spec.add_equality(
+            name=f"{MIMIC_PREFIX}{mimic.name}",
+            type=mujoco.mjtEq.mjEQ_JOINT,
+            name1=mimic.name,
+            name2=mimic.leader,
+            data=[mimic.offset, mimic.multiplier, *[0.0] * 10],
+        )
     for motor in robot.motors:
         _add_actuator(spec, robot, motor, config)
         # inactive until a malfunction switches it on (eq_active is part of the physics state)
@@ -135,9 +149,7 @@ def build_model(
     height = robot.base_height
     if height is None:
         height = _standing_height(model, robot) + config.drop_height
-    qpos = np.concatenate(
-        [[0.0, 0.0, ground_height + height, 1.0, 0.0, 0.0, 0.0], robot.default_pose]
-    )
+    qpos = standing_qpos(model, robot, ground_height + height)
     spec.add_key(name=HOME, qpos=qpos, ctrl=robot.default_pose)
     return _compile(spec, robot)
 
@@ -149,7 +161,60 @@ def _compile(spec: mujoco.MjSpec, robot: Robot) -> mujoco.MjModel:
         raise UrdfError(robot.path, f"MuJoCo cannot compile the model: {err}") from None
 
 
-def _add_link(
+def standing_qpos(model: mujoco.MjModel, robot: Robot, height: float) -> np.ndarray:
+    """qpos [nq] of the standing pose: base upright at `height` [m], motors at their default
+    angles, mimic joints where their leaders put them."""
+    qpos = model.qpos0.copy()
+    qpos[:7] = [0.0, 0.0, height, 1.0, 0.0, 0.0, 0.0]
+    default = dict(zip(robot.motors, robot.default_pose, strict=True))
+    for motor, angle in default.items():
+        qpos[model.jnt_qposadr[model.joint(motor).id]] = angle
+    for mimic in robot.mimics.values():
+        angle = mimic.offset + mimic.multiplier * default[mimic.leader]
+        qpos[model.jnt_qposadr[model.joint(mimic.name).id]] = angle
+    return qpos
+
+
+def _add_links(
+    robot: Robot, root: mujoco.MjsBody, config: BuilderConfig, meshes: _MeshLibrary
+) -> None:
+    """Adds every link below `root` as a body, parents first (a loop: chains of any depth)."""
+    bodies = {robot.root: root}
+    for link_name, _, joint_name in depth_first(robot.root, robot.child_joints):
+        link = robot.urdf.link_map[link_name]
+        if joint_name is not None:
+            joint = robot.urdf.joint_map[joint_name]
+            frame = _origin(joint.origin)
+            body = bodies[joint.parent].add_body(
+                name=link_name, pos=frame[:3, 3], quat=_quat(frame[:3, :3])
+            )
+            bodies[link_name] = body
+            _add_joint(robot, joint, body, config)
+        _add_inertial_and_geoms(robot, link, bodies[link_name], config, meshes)
+
+
+def _add_joint(
+    robot: Robot, joint: yourdfpy.Joint, body: mujoco.MjsBody, config: BuilderConfig
+) -> None:
+    if joint.type == "fixed":
+        return
+    assert joint.type in ACTUATED_TYPES, f"Robot refuses joint type {joint.type}"
+    kind = mujoco.mjtJoint.mjJNT_SLIDE if joint.type == "prismatic" else mujoco.mjtJoint.mjJNT_HINGE
+    axis = joint.axis if joint.axis is not None else np.array([1.0, 0.0, 0.0])
+    mj_joint = body.add_joint(
+        name=joint.name,
+        type=kind,
+        axis=axis,
+        armature=config.armature,
+        damping=config.joint_damping + _urdf_damping(joint),
+    )
+    motor = robot.joints.get(joint.name)  # None for a mimic joint: its leader sets its range
+    if motor is not None and np.isfinite(motor.lower):
+        mj_joint.range = [motor.lower, motor.upper]
+        mj_joint.limited = mujoco.mjtLimited.mjLIMITED_TRUE
+
+
+def _add_inertial_and_geoms(
     robot: Robot,
     link: yourdfpy.Link,
     body: mujoco.MjsBody,
@@ -168,34 +233,6 @@ def _add_link(
     bits = ROBOT_SELF_BITS if config.self_collision else ROBOT_BITS
     for index, collision in enumerate(link.collisions):
         _add_geom(robot, link.name, index, collision, body, bits, config, meshes)
-    for joint_name, child_name in robot.child_joints.get(link.name, ()):
-        joint = robot.urdf.joint_map[joint_name]
-        frame = _origin(joint.origin)
-        child = body.add_body(name=child_name, pos=frame[:3, 3], quat=_quat(frame[:3, :3]))
-        if joint.type in ("revolute", "continuous", "prismatic"):
-            motor = robot.joints[joint_name]
-            kind = (
-                mujoco.mjtJoint.mjJNT_SLIDE
-                if joint.type == "prismatic"
-                else mujoco.mjtJoint.mjJNT_HINGE
-            )
-            axis = joint.axis if joint.axis is not None else np.array([1.0, 0.0, 0.0])
-            mj_joint = child.add_joint(
-                name=joint_name,
-                type=kind,
-                axis=axis,
-                armature=config.armature,
-                damping=config.joint_damping + _urdf_damping(joint),
-            )
-            if np.isfinite(motor.lower):
-                mj_joint.range = [motor.lower, motor.upper]
-                mj_joint.limited = mujoco.mjtLimited.mjLIMITED_TRUE
-        elif joint.type != "fixed":
-            raise UrdfError(
-                robot.path,
-                f"joint '{joint_name}' has type '{joint.type}', which mademos does not simulate",
-            )
-        _add_link(robot, robot.urdf.link_map[child_name], child, config, meshes)
 
 
 def _add_geom(robot, link_name, index, collision, body, bits, config, meshes) -> None:
@@ -278,7 +315,7 @@ def _add_sensors(spec: mujoco.MjSpec, robot: Robot) -> None:
 def _standing_height(model: mujoco.MjModel, robot: Robot) -> float:
     """Root height that puts the lowest robot geom point of the standing pose at z = 0."""
     data = mujoco.MjData(model)
-    data.qpos[:] = np.concatenate([[0, 0, 0, 1, 0, 0, 0], robot.default_pose])
+    data.qpos[:] = standing_qpos(model, robot, 0.0)
     mujoco.mj_kinematics(model, data)
     robot_geoms = model.geom_bodyid > 0
     centers = model.geom_aabb[:, :3]
@@ -309,7 +346,9 @@ class _MeshLibrary:
         path = self.robot.mesh_paths[mesh.filename]
         name = f"mesh{len(self.names)}_{path.stem}"
         self.names[key] = name
-        if path.suffix.lower() in MUJOCO_MESH_FORMATS:
+        suffix = path.suffix.lower()
+        ascii_stl = suffix == ".stl" and not _is_binary_stl(path)
+        if suffix in MUJOCO_MESH_FORMATS and not ascii_stl:
             self.spec.add_mesh(name=name, file=str(path), scale=scale)
             return name
         try:
@@ -320,14 +359,25 @@ class _MeshLibrary:
             ) from None
         warnings.warn(
             UrdfWarning(
-                f"{self.robot.path}: link '{link}' uses {path.suffix} mesh '{path.name}'; "
-                "converted to STL"
+                f"{self.robot.path}: link '{link}' uses "
+                f"{'ASCII STL' if ascii_stl else path.suffix} mesh '{path.name}'; "
+                "converted to binary STL"
             ),
             stacklevel=2,
         )
         self.spec.assets = {**self.spec.assets, f"{name}.stl": data}
         self.spec.add_mesh(name=name, file=f"{name}.stl", scale=scale)
         return name
+
+
+def _is_binary_stl(path: Path) -> bool:
+    """A binary STL is an 80-byte header, a triangle count n and 50 bytes per triangle (an
+    ASCII STL starts with `solid`, but so may a binary header, hence the size check)."""
+    with path.open("rb") as file:
+        head = file.read(84)
+    if len(head) < 84:
+        return False
+    return path.stat().st_size == 84 + 50 * int.from_bytes(head[80:84], "little")
 
 
 def _urdf_damping(joint: yourdfpy.Joint) -> float:

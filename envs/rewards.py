@@ -75,9 +75,13 @@ class Rewards:
             for name, scale in config.scales.items()
             if scale != 0
         ]
-        middle = np.where(np.isfinite(lower + upper), (lower + upper) / 2, 0.0)
-        half = np.where(np.isfinite(upper - lower), (upper - lower) / 2 * config.soft_limit, np.inf)
-        self.soft_lower, self.soft_upper = middle - half, middle + half
+        # A continuous joint (limits ±inf) never counts; its limits stay out of the arithmetic
+        # (inf - inf would warn).
+        limited = np.isfinite(lower) & np.isfinite(upper)
+        low, high = np.where(limited, lower, 0.0), np.where(limited, upper, 0.0)
+        middle, half = (low + high) / 2, (high - low) / 2 * config.soft_limit
+        self.soft_lower = np.where(limited, middle - half, -np.inf)
+        self.soft_upper = np.where(limited, middle + half, np.inf)
         self._tracking = -1.0 / config.tracking_sigma
         self._pose = -1.0 / (config.pose_sigma * len(lower))  # the kernel of the mean error
 

@@ -7,34 +7,51 @@ are a subset of another path's, are dropped; identical paths are merged. Branche
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 
 LEG_WORDS = ("hip", "thigh", "knee", "calf", "shin", "ankle", "foot", "toe", "leg")
 ARM_WORDS = ("shoulder", "elbow", "wrist", "hand", "gripper", "finger", "arm", "forearm")
 GENERIC_WORDS = ("joint", "link", "jnt", "motor", "pitch", "roll", "yaw")
 
 
-def root_to_leaf_paths(
+def depth_first(
     root: str, child_joints: Mapping[str, Sequence[tuple[str, str]]]
-) -> list[tuple[str, list[str]]]:
-    """Walks the tree depth first.
+) -> Iterator[tuple[str, int, str | None]]:
+    """Walks the tree depth first, children in document order, without recursion (any depth).
 
     Args:
         root: the root link.
         child_joints: link -> [(joint name, child link), ...] in document order.
 
+    Yields:
+        (link, depth, joint into the link or None for the root), parents before children.
+    """
+    stack: list[tuple[str, int, str | None]] = [(root, 0, None)]
+    while stack:
+        link, depth, joint = stack.pop()
+        yield link, depth, joint
+        stack.extend((child, depth + 1, j) for j, child in reversed(child_joints.get(link, ())))
+
+
+def root_to_leaf_paths(
+    root: str, child_joints: Mapping[str, Sequence[tuple[str, str]]]
+) -> list[tuple[str, list[str]]]:
+    """Every leaf's path from the root, in depth-first order.
+
+    One joint list is grown and cut back along the walk and copied only at leaves, so the cost
+    is the total length of the returned paths (linear for a chain).
+
     Returns:
-        [(leaf link, [joint names from root to leaf]), ...] in depth-first order.
+        [(leaf link, [joint names from root to leaf]), ...].
     """
     paths = []
-    stack: list[tuple[str, list[str]]] = [(root, [])]
-    while stack:
-        link, joints = stack.pop()
-        children = child_joints.get(link, ())
-        if not children:
-            paths.append((link, joints))
-        for joint, child in reversed(children):
-            stack.append((child, [*joints, joint]))
+    joints: list[str] = []
+    for link, depth, joint in depth_first(root, child_joints):
+        del joints[max(depth - 1, 0) :]
+        if joint is not None:
+            joints.append(joint)
+        if not child_joints.get(link):
+            paths.append((link, list(joints)))
     return paths
 
 
@@ -51,15 +68,16 @@ def divide(
         [(leaf link of the first path kept, motor names root to leaf), ...], in path order.
     """
     motor_set = set(actuated)
-    kept: list[tuple[str, tuple[str, ...]]] = []
+    kept: dict[tuple[str, ...], str] = {}  # motors -> leaf of the first path with them
     for leaf, joints in paths:
         motors = tuple(j for j in joints if j in motor_set)
-        if motors and all(motors != other for _, other in kept):
-            kept.append((leaf, motors))
+        if motors and motors not in kept:
+            kept[motors] = leaf
+    sets = [frozenset(motors) for motors in kept]
     return [
         (leaf, motors)
-        for leaf, motors in kept
-        if not any(set(motors) < set(other) for _, other in kept)
+        for (motors, leaf), own in zip(kept.items(), sets, strict=True)
+        if not any(own < other for other in sets)
     ]
 
 

@@ -41,6 +41,25 @@ class Motor:
     default: float
 
 
+@dataclass(frozen=True)
+class Mimic:
+    """A joint that follows another (URDF `<mimic>`): position = multiplier * leader + offset.
+
+    It is simulated as a joint held to its leader by an equality constraint; it has no
+    actuator and belongs to no branch.
+
+    Attributes:
+        name: the mimic joint.
+        leader: the motor it follows.
+        multiplier, offset: [-] and [rad or m].
+    """
+
+    name: str
+    leader: str
+    multiplier: float
+    offset: float
+
+
 class Robot:
     """A robot parsed from a URDF.
 
@@ -50,12 +69,15 @@ class Robot:
         urdf: the parsed yourdfpy model (elements only; meshes are not loaded).
         root: the root link.
         motors: actuated joint names in canonical order (depth first from the root, children in
-            URDF order); every per-motor array in mademos uses this order.
+            URDF order); every per-motor array in mademos uses this order. Mimic joints are
+            not motors.
         joints: motor name -> `Motor`.
+        mimics: mimic joint name -> `Mimic`, in the same depth-first order.
         branches: branch name -> motor names, root to leaf.
         base_height: height [m] of the root link above flat ground in the standing pose, or None
             to let the model builder derive it (lowest collision point on the ground).
-        feet: the links that are meant to touch the ground (contact sensors, gait rewards).
+        feet: the links that are meant to touch the ground (contact sensors, gait rewards); each
+            has collision geometry.
         mesh_paths: URDF mesh filename -> resolved file.
     """
 
@@ -73,14 +95,25 @@ class Robot:
         self.urdf: yourdfpy.URDF = urdf_io.load_urdf(self.path)
         self.name = name or self.urdf.robot.name or self.path.stem
         self.child_joints = self._child_joints()
+        self.parent_joint = {j.child: j.name for j in self.urdf.robot.joints}
         self.root = self._root_link()
-        order = [
-            j for _, js in division.root_to_leaf_paths(self.root, self.child_joints) for j in js
-        ]
         joint_map = self.urdf.joint_map
-        self.motors: tuple[str, ...] = tuple(
-            dict.fromkeys(j for j in order if joint_map[j].type in urdf_io.ACTUATED_TYPES)
-        )
+        order = [
+            joint_map[j]
+            for _, _, j in division.depth_first(self.root, self.child_joints)
+            if j is not None
+        ]
+        for joint in order:
+            if joint.type not in urdf_io.SIMULATED_TYPES:
+                raise UrdfError(
+                    self.path,
+                    f"joint '{joint.name}' has type '{joint.type}'; mademos simulates revolute, "
+                    "continuous, prismatic and fixed joints (the free base is added by itself)",
+                )
+        actuated = [j for j in order if j.type in urdf_io.ACTUATED_TYPES]
+        self.motors: tuple[str, ...] = tuple(j.name for j in actuated if j.mimic is None)
+        self._motor_order = {m: i for i, m in enumerate(self.motors)}
+        self.mimics = {j.name: self._mimic(j) for j in actuated if j.mimic is not None}
         if not self.motors:
             raise UrdfError(self.path, "has no actuated joints (revolute, continuous or prismatic)")
         self.joints = {
@@ -141,28 +174,30 @@ class Robot:
 
     def motor_indices(self, branch: str) -> np.ndarray:
         """Indices [len(branch)] into `motors` of a branch's motors."""
-        return np.array([self.motors.index(m) for m in self.branches[branch]], dtype=np.int64)
+        return np.array([self._motor_order[m] for m in self.branches[branch]], dtype=np.int64)
 
     def branch_leaf(self, branch: str) -> str:
         """The leaf link whose root path holds the most of the branch's motors (its end)."""
         motors = set(self.branches[branch])
-        paths = division.root_to_leaf_paths(self.root, self.child_joints)
-        leaf, _ = max(paths, key=lambda path: len(motors.intersection(path[1])))
+        leaf, _ = max(self._paths, key=lambda path: len(motors.intersection(path[1])))
         return leaf
+
+    def parent_link(self, link: str) -> str | None:
+        """The link above `link` in the tree (None for the root)."""
+        joint = None if link == self.root else self.parent_joint.get(link)
+        return None if joint is None else self.urdf.joint_map[joint].parent
 
     def tree_lines(self) -> list[str]:
         """The kinematic tree as indented text lines, one link per line."""
-        lines = []
         joint_map = self.urdf.joint_map
+        return [
+            "  " * depth + (link if via is None else f"{link}  <- {via} ({joint_map[via].type})")
+            for link, depth, via in division.depth_first(self.root, self.child_joints)
+        ]
 
-        def visit(link: str, depth: int, via: str | None) -> None:
-            label = f"{link}" if via is None else f"{link}  <- {via} ({joint_map[via].type})"
-            lines.append("  " * depth + label)
-            for joint, child in self.child_joints.get(link, ()):
-                visit(child, depth + 1, joint)
-
-        visit(self.root, 0, None)
-        return lines
+    @cached_property
+    def _paths(self) -> list[tuple[str, list[str]]]:
+        return division.root_to_leaf_paths(self.root, self.child_joints)
 
     def _child_joints(self) -> dict[str, list[tuple[str, str]]]:
         children: dict[str, list[tuple[str, str]]] = {}
@@ -171,8 +206,44 @@ class Robot:
         return children
 
     def _root_link(self) -> str:
-        children = {j.child for j in self.urdf.robot.joints}
-        return next(link.name for link in self.urdf.robot.links if link.name not in children)
+        """The URDF's root link, or the base below placeholder roots.
+
+        A placeholder is an empty root link (`world`, `base_footprint`: no inertial, collision
+        or visual) whose only joint is fixed or floating: mademos gives every robot a free base
+        anyway, so the placeholder and that joint are left out (with the joint's pose).
+        """
+        root = next(
+            link.name for link in self.urdf.robot.links if link.name not in self.parent_joint
+        )
+        while True:
+            link, out = self.urdf.link_map[root], self.child_joints.get(root, [])
+            empty = link.inertial is None and not link.collisions and not link.visuals
+            if not (empty and len(out) == 1):
+                break
+            if self.urdf.joint_map[out[0][0]].type not in ("fixed", "floating"):
+                break
+            root = out[0][1]
+        if root == "world":
+            raise UrdfError(
+                self.path,
+                "the root link is named 'world', which MuJoCo reserves for its world body; "
+                "rename the link",
+            )
+        return root
+
+    def _mimic(self, joint: yourdfpy.Joint) -> Mimic:
+        leader = self.urdf.joint_map.get(joint.mimic.joint)
+        if leader is None or leader.type not in urdf_io.ACTUATED_TYPES or leader.mimic is not None:
+            what = "does not exist" if leader is None else "is not a motor"
+            raise UrdfError(
+                self.path,
+                f"joint '{joint.name}' mimics joint '{joint.mimic.joint}', which {what} "
+                "(a mimic joint must follow a revolute, continuous or prismatic joint that "
+                "mimics no other)",
+            )
+        multiplier = 1.0 if joint.mimic.multiplier is None else float(joint.mimic.multiplier)
+        offset = 0.0 if joint.mimic.offset is None else float(joint.mimic.offset)
+        return Mimic(joint.name, leader.name, multiplier, offset)
 
     def _motor(self, joint: yourdfpy.Joint, default: float | None) -> Motor:
         limit = joint.limit
@@ -198,8 +269,7 @@ class Robot:
 
     def _branches(self, override: Mapping[str, Sequence[str]] | None) -> dict[str, tuple[str, ...]]:
         if override is None:
-            paths = division.root_to_leaf_paths(self.root, self.child_joints)
-            return division.name_branches(division.divide(paths, self.motors))
+            return division.name_branches(division.divide(self._paths, self.motors))
         if not override:
             raise ConfigError(f"the branch override for {self.path} is empty")
         result = {}
@@ -213,7 +283,7 @@ class Robot:
                 raise ConfigError(
                     f"branch '{branch}' in the override for {self.path} has no joints"
                 )
-            result[str(branch)] = tuple(sorted(joints, key=self.motors.index))
+            result[str(branch)] = tuple(sorted(joints, key=self._motor_order.__getitem__))
         uncovered = [m for m in self.motors if not any(m in js for js in result.values())]
         if uncovered:
             raise ConfigError(
@@ -233,12 +303,45 @@ class Robot:
         return paths
 
     def _feet(self, feet: Sequence[str] | None) -> tuple[str, ...]:
-        """Given feet, else the leaf links ending leg branches, else every branch's leaf."""
-        links = {link.name for link in self.urdf.robot.links}
+        """Given feet, else the links ending leg branches, else those ending every branch.
+
+        A derived foot is the branch's leaf link, or, where the leaf has no collision geometry
+        (a humanoid's `l_sole` frame), the nearest link above it that has.
+        """
+        link_map = self.urdf.link_map
         if feet is not None:
-            unknown = [f for f in feet if f not in links]
+            unknown = [f for f in feet if f not in link_map]
             if unknown:
                 raise ConfigError(f"feet names links that are not in {self.path}: {unknown}")
+            for foot in feet:
+                if not link_map[foot].collisions:
+                    nearest = self._collision_link_above(foot)
+                    hint = (
+                        f" (the nearest link above it that has is '{nearest}')" if nearest else ""
+                    )
+                    raise ConfigError(
+                        f"foot link '{foot}' of {self.path} has no collision geometry, so it "
+                        f"can never touch the ground{hint}; choose feet with collision geometry "
+                        "(Robot(..., feet=[...]) or `feet:` in the env config)"
+                    )
             return tuple(feet)
         legs = [b for b in self.branches if "leg" in b] or list(self.branches)
-        return tuple(dict.fromkeys(self.branch_leaf(b) for b in legs))
+        derived = []
+        for branch in legs:
+            leaf = self.branch_leaf(branch)
+            foot = leaf if link_map[leaf].collisions else self._collision_link_above(leaf)
+            if foot is None:
+                raise UrdfError(
+                    self.path,
+                    f"branch '{branch}' ends at link '{leaf}', and neither it nor a link above it "
+                    "has collision geometry to stand on",
+                )
+            derived.append(foot)
+        return tuple(dict.fromkeys(derived))
+
+    def _collision_link_above(self, link: str) -> str | None:
+        """The nearest link above `link` (towards the root) with collision geometry, or None."""
+        above = self.parent_link(link)
+        while above is not None and not self.urdf.link_map[above].collisions:
+            above = self.parent_link(above)
+        return above

@@ -20,8 +20,9 @@ from mademos.errors import UrdfError
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 ACTUATED_TYPES = ("revolute", "continuous", "prismatic")
+SIMULATED_TYPES = (*ACTUATED_TYPES, "fixed")
 MIN_MASS = 1e-3  # kg; what a massless moving link is repaired to
-MIN_INERTIA = 1e-6  # kg m^2; smallest principal inertia after repair
+MIN_INERTIA = 1e-6  # kg m^2; smallest principal moment of a repaired inertia
 
 
 class UrdfWarning(UserWarning):
@@ -30,6 +31,12 @@ class UrdfWarning(UserWarning):
 
 def parse_xml(path: Path) -> etree._Element:
     """Parses a URDF file into its `<robot>` element without expanding any entity."""
+    if path.is_dir():
+        found = sorted(
+            str(p.relative_to(path)) for p in [*path.glob("*.urdf"), *path.glob("*/*.urdf")]
+        )
+        hint = f"; it holds {', '.join(found)}" if found else "; it holds no .urdf file"
+        raise UrdfError(path, f"is a directory, not a URDF file{hint}")
     if not path.is_file():
         raise UrdfError(path, "no such file")
     parser = etree.XMLParser(
@@ -49,18 +56,22 @@ def parse_xml(path: Path) -> etree._Element:
 
 
 def check_structure(path: Path, root: etree._Element) -> None:
-    """Checks names, joint types, parent/child links and that links form one tree."""
-    links = []
+    """Checks names, joint types, parent/child links and that links form one tree.
+
+    Only the robot's own `<joint>` children are joints (a `<transmission>` names joints too).
+    Linear in the number of links.
+    """
+    links: dict[str, None] = {}  # ordered set: roots are reported in document order
     for link in root.findall("link"):
         name = link.get("name")
         if not name:
             raise UrdfError(path, f"<link> on line {link.sourceline} has no name")
         if name in links:
             raise UrdfError(path, f"link '{name}' is defined twice")
-        links.append(name)
+        links[name] = None
     if not links:
         raise UrdfError(path, "defines no <link>")
-    parent_of: dict[str, str] = {}
+    parent_of: dict[str, tuple[str, str]] = {}  # child link -> (joint, parent link)
     joint_names: set[str] = set()
     for joint in root.findall("joint"):
         name = joint.get("name")
@@ -86,24 +97,35 @@ def check_structure(path: Path, root: etree._Element) -> None:
             raise UrdfError(
                 path,
                 f"link '{ends['child']}' is the child of two joints "
-                f"('{parent_of[ends['child']]}' and '{name}')",
+                f"('{parent_of[ends['child']][0]}' and '{name}')",
             )
-        parent_of[ends["child"]] = name
-    _check_tree(path, root, links)
+        parent_of[ends["child"]] = (name, ends["parent"])
+    _check_tree(path, list(links), {child: parent for child, (_, parent) in parent_of.items()})
 
 
-def _check_tree(path: Path, root: etree._Element, links: list[str]) -> None:
-    parent = {j.find("child").get("link"): j.find("parent").get("link") for j in root.iter("joint")}
-    roots = [link for link in links if link not in parent]
+def _check_tree(path: Path, links: list[str], parent: dict[str, str]) -> None:
+    """Every link reaches a root by its parents without a cycle, and there is one root.
+
+    Each link has at most one parent, so walking up from each link once and remembering the
+    links already known to reach a root visits every link a bounded number of times.
+    """
+    reaches_root: set[str] = set()
     for start in links:
-        seen = [start]
+        walk: dict[str, None] = {}  # this walk's links in order, to print the cycle
         link = start
-        while link in parent:
+        while link not in reaches_root and link in parent:
+            if link in walk:
+                chain = list(walk)
+                cycle = chain[chain.index(link) :]
+                shown = [*cycle, link]
+                if len(cycle) > 8:
+                    shown = [*cycle[:4], f"... ({len(cycle)} links in all)", *cycle[-3:], link]
+                raise UrdfError(path, f"the kinematic tree has a cycle: {' -> '.join(shown)}")
+            walk[link] = None
             link = parent[link]
-            if link in seen:
-                cycle = " -> ".join([*seen[seen.index(link) :], link])
-                raise UrdfError(path, f"the kinematic tree has a cycle: {cycle}")
-            seen.append(link)
+        reaches_root.update(walk)
+        reaches_root.add(link)
+    roots = [link for link in links if link not in parent]
     if len(roots) != 1:
         raise UrdfError(path, f"expected one root link, found {len(roots)}: {', '.join(roots)}")
 
@@ -160,9 +182,11 @@ def _package_name(folder: Path) -> str | None:
 def repaired_inertial(path: Path, link: yourdfpy.Link) -> tuple[float, np.ndarray]:
     """Returns the link's (mass [kg], inertia [3, 3]) made valid for simulation.
 
-    A missing or non-positive mass becomes MIN_MASS; an inertia that is not symmetric positive
-    definite or breaks the triangle inequality gets its principal moments repaired. Each repair
-    warns with the link's name.
+    A missing or non-positive mass becomes MIN_MASS. An inertia is valid, however small, when it
+    is finite, symmetric positive definite and its principal moments satisfy the triangle
+    inequality (the largest is at most the sum of the other two); a valid one is returned
+    unchanged, an invalid one gets its principal moments repaired. Each repair warns with the
+    link's name.
     """
     inertial = link.inertial
     mass = float(inertial.mass) if inertial is not None and inertial.mass is not None else 0.0
@@ -177,18 +201,21 @@ def repaired_inertial(path: Path, link: yourdfpy.Link) -> tuple[float, np.ndarra
             stacklevel=3,
         )
         mass = MIN_MASS
-    inertia = np.nan_to_num(0.5 * (inertia + inertia.T))
+    if not np.isfinite(inertia).all():
+        inertia = np.zeros((3, 3))
+    inertia = 0.5 * (inertia + inertia.T)
     moments, axes = np.linalg.eigh(inertia)  # ascending
+    if moments[0] > 0 and moments[2] <= moments[0] + moments[1]:
+        return mass, inertia
     fixed = np.maximum(moments, MIN_INERTIA)
     excess = fixed[2] - fixed[0] - fixed[1]
     if excess > 0:  # a physical body's largest moment is at most the sum of the other two
         fixed[:2] += 0.5 * excess + MIN_INERTIA
-    if not np.allclose(fixed, moments, rtol=1e-9, atol=1e-12):
-        warnings.warn(
-            UrdfWarning(
-                f"{path}: link '{link.name}' has invalid inertia (principal moments "
-                f"{np.round(moments, 9).tolist()}); repaired to {np.round(fixed, 9).tolist()}"
-            ),
-            stacklevel=3,
-        )
+    warnings.warn(
+        UrdfWarning(
+            f"{path}: link '{link.name}' has invalid inertia (principal moments "
+            f"{np.round(moments, 9).tolist()}); repaired to {np.round(fixed, 9).tolist()}"
+        ),
+        stacklevel=3,
+    )
     return mass, axes @ np.diag(fixed) @ axes.T

@@ -7,6 +7,8 @@ import pytest
 
 from mademos import ConfigError, Robot
 
+from .conftest import INERTIAL, urdf_text
+
 
 def test_motor_limits_come_from_the_urdf():
     robot = Robot.bundled("quadruped")
@@ -58,3 +60,59 @@ def test_zero_default_is_clipped_into_limits(write_urdf):
     path = write_urdf([("knee", "revolute", "base", "shin")])
     path.write_text(path.read_text().replace('lower="-1" upper="1"', 'lower="0.2" upper="1"'))
     assert Robot.from_urdf(path).joints["knee"].default == 0.2
+
+
+def humanoid_legs_with_sole_frames(*extra_joints: tuple[str, str, str, str]) -> str:
+    """Two legs whose leaves are `*_sole` frame links (no collision), like Romeo or Talos."""
+    joints = list(extra_joints)
+    for side in ("l", "r"):
+        joints += [
+            (f"{side}_hip", "revolute", "pelvis", f"{side}_thigh"),
+            (f"{side}_knee", "revolute", f"{side}_thigh", f"{side}_foot"),
+            (f"{side}_sole_joint", "fixed", f"{side}_foot", f"{side}_sole"),
+        ]
+    frame = INERTIAL.format(mass=0, i=0)  # a massless frame, as URDF exporters write them
+    return urdf_text(joints, link_xml={"l_sole": frame, "r_sole": ""})
+
+
+def test_derived_feet_move_up_from_frame_links_to_links_with_collision_geometry(write_urdf):
+    robot = Robot.from_urdf(write_urdf(humanoid_legs_with_sole_frames()))
+    assert robot.feet == ("l_foot", "r_foot")
+
+
+def test_an_explicit_foot_without_collision_geometry_is_refused(write_urdf):
+    path = write_urdf(humanoid_legs_with_sole_frames())
+    with pytest.raises(ConfigError) as info:
+        Robot.from_urdf(path, feet=["l_sole", "r_foot"])
+    message = str(info.value)
+    for fragment in (
+        "'l_sole'",
+        str(path),
+        "no collision geometry",
+        "'l_foot'",
+        "feet=[...]",
+        "feet:",
+    ):
+        assert fragment in message
+
+
+def gripper(multiplier: float = -1.0, offset: float = 0.0) -> str:
+    """An arm whose gripper has a right finger mimicking the left one."""
+    text = urdf_text(
+        [
+            ("shoulder", "revolute", "base", "upper_arm"),
+            ("elbow", "revolute", "upper_arm", "hand"),
+            ("left_finger_joint", "prismatic", "hand", "left_finger"),
+            ("right_finger_joint", "prismatic", "hand", "right_finger"),
+        ]
+    )
+    mimic = f'<mimic joint="left_finger_joint" multiplier="{multiplier}" offset="{offset}"/>'
+    return text.replace('<child link="right_finger"/>', f'<child link="right_finger"/>{mimic}')
+
+
+def test_a_mimic_joint_is_neither_a_motor_nor_in_a_branch(write_urdf):
+    robot = Robot.from_urdf(write_urdf(gripper(-2.0, 0.1)))
+    assert robot.motors == ("shoulder", "elbow", "left_finger_joint")
+    assert robot.branches == {"arm": ("shoulder", "elbow", "left_finger_joint")}
+    mimic = robot.mimics["right_finger_joint"]
+    assert (mimic.leader, mimic.multiplier, mimic.offset) == ("left_finger_joint", -2.0, 0.1)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from mademos import Robot, UrdfError
@@ -129,3 +130,94 @@ def test_invalid_inertia_is_repaired_with_a_warning(write_urdf, inertial):
     moments = model.body_inertia[shin]
     assert model.body_mass[shin] > 0 and (moments > 0).all()
     assert moments.max() <= moments.sum() - moments.max() + 1e-12
+
+
+TRANSMISSION = """
+<transmission name="hip_transmission">
+  <type>transmission_interface/SimpleTransmission</type>
+  <joint name="hip">
+    <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+  </joint>
+  <actuator name="hip_motor"><mechanicalReduction>1</mechanicalReduction></actuator>
+</transmission>
+<gazebo reference="shin"><mu1>0.8</mu1><kp value="1000000.0"/></gazebo>
+<gazebo><plugin name="control" filename="libgazebo_ros_control.so"/></gazebo>
+"""
+
+
+def test_transmission_and_gazebo_blocks_are_not_joints(write_urdf):
+    robot = Robot.from_urdf(
+        write_urdf(urdf_text(LEG).replace("</robot>", TRANSMISSION + "</robot>"))
+    )
+    assert robot.motors == ("hip", "knee")
+
+
+def test_a_directory_is_named_as_one_with_the_urdfs_it_holds(tmp_path):
+    (tmp_path / "urdf").mkdir()
+    (tmp_path / "urdf" / "dog.urdf").write_text(urdf_text(LEG))
+    raises(tmp_path, "is a directory", "urdf/dog.urdf")
+    raises(tmp_path / "urdf", "is a directory", "dog.urdf")
+
+
+def test_a_5000_link_chain_loads_in_linear_time(write_urdf):
+    import time
+
+    chain = [(f"j{i}", R, f"l{i}", f"l{i + 1}") for i in range(4999)]
+    path = write_urdf(chain)
+    start = time.perf_counter()
+    robot = Robot.from_urdf(path)
+    seconds = time.perf_counter() - start
+    assert robot.num_motors == 4999 and list(robot.branches.values()) == [robot.motors]
+    assert len(robot.tree_lines()) == 5000  # no recursion: deeper than Python's limit
+    assert seconds < 5.0  # about 0.6 s measured; the quadratic check took over a minute
+
+
+def test_a_cycle_in_a_long_chain_is_named_briefly(write_urdf):
+    chain = [(f"j{i}", R, f"l{i}", f"l{i + 1}") for i in range(3000)]
+    back = '<joint name="back" type="fixed"><parent link="l2999"/><child link="l0"/></joint>'
+    text = urdf_text(chain).replace("</robot>", back + "</robot>")
+    message = raises(write_urdf(text), "cycle", "l0 -> l2999 -> l2998", "l1 -> l0", "3000 links")
+    assert len(message) < 400
+
+
+@pytest.mark.parametrize("kind", ["planar", "floating"])
+def test_planar_and_floating_joints_are_refused_by_the_robot(write_urdf, kind):
+    path = write_urdf([*LEG, ("slider", kind, "shin", "toe")])
+    raises(path, "joint 'slider'", kind, "revolute, continuous, prismatic and fixed")
+
+
+def test_an_empty_world_root_with_a_floating_or_fixed_joint_is_the_free_base(write_urdf):
+    joints = [
+        ("world_joint", "floating", "world", "footprint"),
+        ("to_base", "fixed", "footprint", "base"),
+    ]
+    robot = Robot.from_urdf(write_urdf([*joints, *LEG], link_xml={"world": "", "footprint": ""}))
+    assert robot.root == "base" and robot.motors == ("hip", "knee")
+    assert robot.tree_lines()[0] == "base"
+
+
+def test_a_root_link_named_world_with_a_body_is_refused(write_urdf):
+    raises(write_urdf([("hip", R, "world", "thigh")]), "'world'", "rename")
+
+
+def test_a_mimic_of_a_missing_joint_is_refused(write_urdf):
+    text = urdf_text(LEG).replace(
+        '<child link="shin"/>', '<child link="shin"/><mimic joint="ghost" multiplier="2"/>'
+    )
+    raises(write_urdf(text), "joint 'knee' mimics joint 'ghost'", "does not exist")
+
+
+def test_a_small_valid_inertia_passes_unchanged_without_a_warning(write_urdf):
+    import warnings
+
+    from mademos.envs.builder import build_model
+
+    sphere = '<collision><geometry><sphere radius="0.01"/></geometry></collision>'
+    small = inertial_xml(0.02, 5e-7, 4e-7, 3e-7) + sphere
+    robot = Robot.from_urdf(write_urdf(LEG, link_xml={"shin": small}))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UrdfWarning)
+        model = build_model(robot)
+    shin = model.body("shin").id
+    np.testing.assert_allclose(sorted(model.body_inertia[shin]), [3e-7, 4e-7, 5e-7], rtol=1e-12)
+    assert model.body_mass[shin] == 0.02

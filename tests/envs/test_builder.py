@@ -133,7 +133,7 @@ def test_third_party_urdf_with_package_meshes(tmp_path):
     path = package / "urdf" / "acme.urdf"
     path.write_text(text)
     robot = Robot.from_urdf(path)
-    with pytest.warns(UrdfWarning, match="converted to STL"):
+    with pytest.warns(UrdfWarning, match="converted to binary STL"):
         model = build_model(robot)
     assert model.nmesh == 3 and model.nu == 2
     # the base height is derived so that the lowest point (the scaled foot sphere) touches z=0
@@ -142,3 +142,61 @@ def test_third_party_urdf_with_package_meshes(tmp_path):
     mujoco.mj_forward(model, data)
     foot = model.body("FL_foot").id
     assert data.xpos[foot, 2] == pytest.approx(0.06 + 0.002, abs=2e-3)
+
+
+def test_a_mimic_joint_follows_its_leader_without_an_actuator(write_urdf):
+    from ..test_robot import gripper
+
+    robot = Robot.from_urdf(write_urdf(gripper(multiplier=-2.0, offset=0.01)))
+    model = build_model(robot)
+    assert model.nu == robot.num_motors == 3
+    assert model.njnt == 1 + 4  # the mimic joint is still a joint
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    leader = model.jnt_qposadr[model.joint("left_finger_joint").id]
+    mimic = model.jnt_qposadr[model.joint("right_finger_joint").id]
+    assert data.qpos[mimic] == pytest.approx(0.01)  # home: -2 * 0 + 0.01
+    model.opt.gravity[:] = 0  # only the actuator and the equality move the fingers
+    data.ctrl[model.actuator("left_finger_joint").id] = 0.2
+    for _ in range(400):
+        mujoco.mj_step(model, data)
+    assert data.qpos[leader] > 0.1  # it moved, and the mimic went the other way, twice as far
+    assert data.qpos[mimic] == pytest.approx(-2.0 * data.qpos[leader] + 0.01, abs=2e-3)
+
+
+def test_an_ascii_stl_mesh_is_converted_with_a_warning(write_urdf, tmp_path):
+    mesh = tmp_path / "meshes" / "shin.stl"
+    mesh.parent.mkdir()
+    trimesh.creation.box(extents=[0.05, 0.05, 0.2]).export(mesh, file_type="stl_ascii")
+    assert mesh.read_bytes().startswith(b"solid")
+    shin = INERTIAL.format(mass=1.0, i=0.01) + (
+        '<collision><geometry><mesh filename="meshes/shin.stl"/></geometry></collision>'
+    )
+    text = urdf_text(
+        [("hip", "revolute", "base", "thigh"), ("knee", "revolute", "thigh", "shin")],
+        link_xml={"shin": shin},
+    )
+    robot = Robot.from_urdf(write_urdf(text))
+    with pytest.warns(UrdfWarning, match="link 'shin' uses ASCII STL mesh 'shin.stl'"):
+        model = build_model(robot)
+    assert model.nmesh == 1
+    np.testing.assert_allclose(
+        model.geom_aabb[model.geom("shin_collision_0").id, 3:], [0.025, 0.025, 0.1]
+    )
+
+
+def test_a_binary_stl_whose_header_starts_with_solid_is_read_as_it_is(write_urdf, tmp_path):
+    import warnings
+
+    mesh = tmp_path / "shin.stl"
+    data = trimesh.creation.box(extents=[0.05, 0.05, 0.2]).export(file_type="stl")
+    mesh.write_bytes(b"solid but binary".ljust(80) + data[80:])
+    shin = INERTIAL.format(mass=1.0, i=0.01) + (
+        '<collision><geometry><mesh filename="shin.stl"/></geometry></collision>'
+    )
+    robot = Robot.from_urdf(
+        write_urdf([("hip", "revolute", "base", "shin")], link_xml={"shin": shin})
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UrdfWarning)
+        assert build_model(robot).nmesh == 1

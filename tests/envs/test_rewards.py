@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -77,6 +79,19 @@ def test_joint_limit_term_counts_the_excess_past_the_soft_limit():
     )
     _, terms = rewards.compute(quantities(q=np.array([[0.95, -1.95]])))
     assert terms["dof_pos_limits"][0] / DT == pytest.approx(0.05 + 0.05)
+
+
+def test_continuous_joints_never_count_in_the_limit_term_and_never_warn():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # inf - inf would raise RuntimeWarning here
+        rewards = Rewards(
+            RewardConfig(scales={"dof_pos_limits": 1.0}, only_positive=False),
+            np.array([-1.0, -np.inf]),
+            np.array([1.0, np.inf]),
+            DT,
+        )
+        _, terms = rewards.compute(quantities(q=np.array([[0.95, 1e6]])))
+    assert terms["dof_pos_limits"][0] / DT == pytest.approx(0.05)
 
 
 def test_weights_scale_by_dt_and_sum():
