@@ -25,6 +25,9 @@ from mademos.robot import Robot
 from mademos.urdf import ACTUATED_TYPES, UrdfWarning, repaired_inertial
 
 MUJOCO_MESH_FORMATS = (".stl", ".obj", ".msh")  # MuJoCo reads only binary STL
+# Bodies take their inertia from the URDF, but MuJoCo still computes each mesh's own (to frame
+# it) and refuses a flat or open mesh's volume; its surface works for every mesh.
+MESH_INERTIA = mujoco.mjtMeshInertia.mjMESH_INERTIA_SHELL
 GROUND = "ground"
 HOME = "home"
 STUCK_PREFIX = "stuck_"  # joint equalities that hold a motor still (motor_stuck malfunction)
@@ -349,7 +352,7 @@ class _MeshLibrary:
         suffix = path.suffix.lower()
         ascii_stl = suffix == ".stl" and not _is_binary_stl(path)
         if suffix in MUJOCO_MESH_FORMATS and not ascii_stl:
-            self.spec.add_mesh(name=name, file=str(path), scale=scale)
+            self.spec.add_mesh(name=name, file=str(path), scale=scale, inertia=MESH_INERTIA)
             return name
         try:
             data = trimesh.load(str(path), force="mesh").export(file_type="stl")
@@ -366,7 +369,7 @@ class _MeshLibrary:
             stacklevel=2,
         )
         self.spec.assets = {**self.spec.assets, f"{name}.stl": data}
-        self.spec.add_mesh(name=name, file=f"{name}.stl", scale=scale)
+        self.spec.add_mesh(name=name, file=f"{name}.stl", scale=scale, inertia=MESH_INERTIA)
         return name
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -77,7 +78,8 @@ class Robot:
         base_height: height [m] of the root link above flat ground in the standing pose, or None
             to let the model builder derive it (lowest collision point on the ground).
         feet: the links that are meant to touch the ground (contact sensors, gait rewards); each
-            has collision geometry.
+            has collision geometry. Derived feet are found on first use, so that a URDF without
+            collision geometry still shows its tree and branches.
         mesh_paths: URDF mesh filename -> resolved file.
     """
 
@@ -127,7 +129,7 @@ class Robot:
         self.branches = self._branches(branches)
         self.mesh_paths = self._mesh_paths()
         self.base_height = None if base_height is None else float(base_height)
-        self.feet = self._feet(feet)
+        self._given_feet = None if feet is None else self._checked_feet(feet)
 
     @classmethod
     def from_urdf(cls, path: str | Path, **options) -> Robot:
@@ -252,6 +254,15 @@ class Robot:
         if limit is not None:
             if joint.type != "continuous" and limit.lower is not None and limit.upper is not None:
                 lower, upper = float(limit.lower), float(limit.upper)
+            if lower == upper:  # CAD exporters write lower="0" upper="0" for "no limits"
+                warnings.warn(
+                    urdf_io.UrdfWarning(
+                        f"{self.path}: joint '{joint.name}' has lower limit = upper limit "
+                        f"({lower}); taken as unlimited"
+                    ),
+                    stacklevel=4,
+                )
+                lower, upper = -np.inf, np.inf
             effort = float(limit.effort) if limit.effort else np.inf
             velocity = float(limit.velocity) if limit.velocity else np.inf
         if lower > upper:
@@ -302,34 +313,36 @@ class Robot:
                     )
         return paths
 
-    def _feet(self, feet: Sequence[str] | None) -> tuple[str, ...]:
+    def _checked_feet(self, feet: Sequence[str]) -> tuple[str, ...]:
+        link_map = self.urdf.link_map
+        unknown = [f for f in feet if f not in link_map]
+        if unknown:
+            raise ConfigError(f"feet names links that are not in {self.path}: {unknown}")
+        for foot in feet:
+            if not link_map[foot].collisions:
+                nearest = self._collision_link_above(foot)
+                hint = f" (the nearest link above it that has is '{nearest}')" if nearest else ""
+                raise ConfigError(
+                    f"foot link '{foot}' of {self.path} has no collision geometry, so it can "
+                    f"never touch the ground{hint}; choose feet with collision geometry "
+                    "(Robot(..., feet=[...]) or `feet:` in the env config)"
+                )
+        return tuple(feet)
+
+    @cached_property
+    def feet(self) -> tuple[str, ...]:
         """Given feet, else the links ending leg branches, else those ending every branch.
 
         A derived foot is the branch's leaf link, or, where the leaf has no collision geometry
         (a humanoid's `l_sole` frame), the nearest link above it that has.
         """
-        link_map = self.urdf.link_map
-        if feet is not None:
-            unknown = [f for f in feet if f not in link_map]
-            if unknown:
-                raise ConfigError(f"feet names links that are not in {self.path}: {unknown}")
-            for foot in feet:
-                if not link_map[foot].collisions:
-                    nearest = self._collision_link_above(foot)
-                    hint = (
-                        f" (the nearest link above it that has is '{nearest}')" if nearest else ""
-                    )
-                    raise ConfigError(
-                        f"foot link '{foot}' of {self.path} has no collision geometry, so it "
-                        f"can never touch the ground{hint}; choose feet with collision geometry "
-                        "(Robot(..., feet=[...]) or `feet:` in the env config)"
-                    )
-            return tuple(feet)
+        if self._given_feet is not None:
+            return self._given_feet
         legs = [b for b in self.branches if "leg" in b] or list(self.branches)
         derived = []
         for branch in legs:
             leaf = self.branch_leaf(branch)
-            foot = leaf if link_map[leaf].collisions else self._collision_link_above(leaf)
+            foot = leaf if self.urdf.link_map[leaf].collisions else self._collision_link_above(leaf)
             if foot is None:
                 raise UrdfError(
                     self.path,

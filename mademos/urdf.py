@@ -151,17 +151,18 @@ def resolve_mesh_path(path: Path, filename: str, link: str) -> Path:
     `file://` and relative names are taken relative to the URDF's folder.
     """
     candidates: list[Path] = []
+    folder = path.resolve().parent  # a relative URDF path has no parents to search otherwise
     if filename.startswith("package://"):
         package, _, rest = filename[len("package://") :].partition("/")
-        search = [path.parent, *path.parent.parents]
+        search = [folder, *folder.parents]
         search += [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
-        for folder in search:
-            if folder.name == package or _package_name(folder) == package:
-                candidates.append(folder / rest)
-            candidates.append(folder / package / rest)
+        for place in search:
+            if place.name == package or _package_name(place) == package:
+                candidates.append(place / rest)
+            candidates.append(place / package / rest)
     else:
         name = filename[len("file://") :] if filename.startswith("file://") else filename
-        candidates.append(path.parent / name)
+        candidates.append(folder / name)
     for candidate in candidates:
         if candidate.is_file():
             return candidate.resolve()

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mademos import ConfigError, Robot
+from mademos import ConfigError, Robot, UrdfError
+from mademos.urdf import UrdfWarning
 
 from .conftest import INERTIAL, urdf_text
 
@@ -116,3 +117,21 @@ def test_a_mimic_joint_is_neither_a_motor_nor_in_a_branch(write_urdf):
     assert robot.branches == {"arm": ("shoulder", "elbow", "left_finger_joint")}
     mimic = robot.mimics["right_finger_joint"]
     assert (mimic.leader, mimic.multiplier, mimic.offset) == ("left_finger_joint", -2.0, 0.1)
+
+
+def test_equal_lower_and_upper_limits_mean_unlimited_with_a_warning(write_urdf):
+    path = write_urdf([("knee", "revolute", "base", "shin")])
+    path.write_text(path.read_text().replace('lower="-1" upper="1"', 'lower="0" upper="0"'))
+    with pytest.warns(UrdfWarning, match="joint 'knee' has lower limit = upper limit"):
+        knee = Robot.from_urdf(path).joints["knee"]
+    assert (knee.lower, knee.upper) == (-np.inf, np.inf)
+
+
+def test_a_robot_without_collision_geometry_still_divides_but_has_no_feet(write_urdf):
+    path = write_urdf(
+        [("left_knee", "revolute", "base", "shin")], link_xml={"base": "", "shin": ""}
+    )
+    robot = Robot.from_urdf(path)
+    assert robot.branches == {"left_leg": ("left_knee",)}
+    with pytest.raises(UrdfError, match="neither it nor a link above it has collision geometry"):
+        _ = robot.feet

@@ -221,3 +221,16 @@ def test_a_small_valid_inertia_passes_unchanged_without_a_warning(write_urdf):
     shin = model.body("shin").id
     np.testing.assert_allclose(sorted(model.body_inertia[shin]), [3e-7, 4e-7, 5e-7], rtol=1e-12)
     assert model.body_mass[shin] == 0.02
+
+
+def test_package_meshes_are_found_from_a_relative_urdf_path(tmp_path, monkeypatch):
+    package = tmp_path / "acme"
+    (package / "urdf").mkdir(parents=True)
+    (package / "meshes").mkdir()
+    (package / "meshes" / "shin.stl").write_bytes(b"")
+    mesh = '<collision><geometry><mesh filename="package://acme/meshes/shin.stl"/></geometry></collision>'
+    text = urdf_text(LEG, link_xml={"shin": inertial_xml(1, 0.01, 0.01, 0.01) + mesh})
+    (package / "urdf" / "robot.urdf").write_text(text)
+    monkeypatch.chdir(package)
+    robot = Robot.from_urdf("urdf/robot.urdf")
+    assert robot.mesh_paths["package://acme/meshes/shin.stl"] == package / "meshes" / "shin.stl"

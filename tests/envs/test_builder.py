@@ -200,3 +200,16 @@ def test_a_binary_stl_whose_header_starts_with_solid_is_read_as_it_is(write_urdf
     with warnings.catch_warnings():
         warnings.simplefilter("error", UrdfWarning)
         assert build_model(robot).nmesh == 1
+
+
+def test_a_mesh_whose_faces_enclose_no_volume_builds(write_urdf, tmp_path):
+    """MuJoCo refuses such a mesh's volume (a real one: alex_description's nub.obj); the URDF
+    gives the inertia, so the mesh's surface is used."""
+    corners = trimesh.creation.box(extents=[0.1, 0.1, 0.1]).vertices
+    obj = "".join(f"v {x} {y} {z}\n" for x, y, z in corners) + "f 1 2 3\n"
+    (tmp_path / "shell.obj").write_text(obj)
+    link = INERTIAL.format(mass=0.1, i=1e-4) + (
+        '<collision><geometry><mesh filename="shell.obj"/></geometry></collision>'
+    )
+    text = urdf_text([("hip", "revolute", "base", "shell")], link_xml={"shell": link})
+    assert build_model(Robot.from_urdf(write_urdf(text))).nmesh == 1
