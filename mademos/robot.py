@@ -97,7 +97,7 @@ class Robot:
         self.urdf: yourdfpy.URDF = urdf_io.load_urdf(self.path)
         self.name = name or self.urdf.robot.name or self.path.stem
         self.child_joints = self._child_joints()
-        self.parent_joint = {j.child: j.name for j in self.urdf.robot.joints}
+        self._parent_joint = {j.child: j.name for j in self.urdf.robot.joints}
         self.root = self._root_link()
         joint_map = self.urdf.joint_map
         order = [
@@ -186,7 +186,7 @@ class Robot:
 
     def parent_link(self, link: str) -> str | None:
         """The link above `link` in the tree (None for the root)."""
-        joint = None if link == self.root else self.parent_joint.get(link)
+        joint = None if link == self.root else self._parent_joint.get(link)
         return None if joint is None else self.urdf.joint_map[joint].parent
 
     def tree_lines(self) -> list[str]:
@@ -215,7 +215,7 @@ class Robot:
         anyway, so the placeholder and that joint are left out (with the joint's pose).
         """
         root = next(
-            link.name for link in self.urdf.robot.links if link.name not in self.parent_joint
+            link.name for link in self.urdf.robot.links if link.name not in self._parent_joint
         )
         while True:
             link, out = self.urdf.link_map[root], self.child_joints.get(root, [])
