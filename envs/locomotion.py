@@ -196,7 +196,7 @@ class LocomotionEnv:
             "forward_velocity": quantities.lin_vel[:, 0],
             "target_velocity": quantities.command[:, 0].copy(),
             "fell": fell,
-            "diverged": int(np.count_nonzero(diverged)),
+            "diverged": diverged,
             "episode_length": self.episode_step.copy(),
         }
         obs = self.obs = self._observe(quantities)

@@ -17,6 +17,7 @@ import gymnasium as gym
 import numpy as np
 
 from mademos.envs.locomotion import LocomotionEnv
+from mademos.errors import UnknownAgentError
 
 ActionMode = Literal["global", "local"]
 ACTION_MODES = ("global", "local")
@@ -89,7 +90,13 @@ class BranchActions:
             total[:, index] += action
         if not np.isfinite(total).all():
             bad = [a for a in self.agents if not np.isfinite(actions[a]).all()]
-            raise ValueError(f"actions of agents {bad} contain NaN or inf")
+            if bad:
+                raise ValueError(f"actions of agents {bad} contain NaN or inf")
+            largest = {a: float(np.abs(actions[a]).max()) for a in self.agents}
+            raise ValueError(
+                "the sum of the agents' actions overflows; largest magnitudes: "
+                + ", ".join(f"{a} {v:.3g}" for a, v in largest.items())
+            )
         return total
 
 
@@ -119,10 +126,14 @@ class BatchedMultiAgentEnv:
 
     def observation_space(self, agent: str) -> gym.spaces.Box:
         """One robot's local observation space of `agent`."""
+        if agent not in self._observation_spaces:
+            raise UnknownAgentError(agent, self.possible_agents)
         return self._observation_spaces[agent]
 
     def action_space(self, agent: str) -> gym.spaces.Box:
         """One robot's action space of `agent` (per-motor bounds)."""
+        if agent not in self._action_spaces:
+            raise UnknownAgentError(agent, self.possible_agents)
         return self._action_spaces[agent]
 
     def split(self, obs: np.ndarray) -> dict[str, np.ndarray]:

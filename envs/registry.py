@@ -7,12 +7,14 @@ from pathlib import Path
 from typing import Any
 
 from mademos.config import build, load_yaml, merge
-from mademos.envs.config import EnvConfig
+from mademos.envs.config import EnvConfig, RewardConfig
 from mademos.envs.locomotion import LocomotionEnv
 from mademos.errors import ConfigError
 
 CUSTOM = "terrain"  # make("terrain", urdf=PATH): any URDF on the default terrain env
 BASE_OF_CUSTOM = "_terrain"
+# env config sections that describe one robot: dropped when an env is given another robot
+ROBOT_SPECIFIC = ("branches", "feet", "gait", "termination")
 
 
 def env_config_dir() -> Path:
@@ -45,12 +47,24 @@ def load_env_dict(name_or_path: str | Path) -> dict[str, Any]:
 
 
 def env_config(name: str, overrides: dict[str, Any] | None = None) -> EnvConfig:
-    """The typed config of env `name` with nested `overrides` merged in."""
+    """The typed config of env `name` with nested `overrides` merged in.
+
+    An override `robot` (or `urdf`) naming another robot than the env's drops the env's
+    robot-specific sections first (`ROBOT_SPECIFIC`: they name the other robot's joints and
+    links) and switches the `gait_contact` term off: the new robot has no reference gait, so
+    the style reward is `gait_pose` holding its standing pose.
+    """
     overrides = dict(overrides or {})
     urdf = overrides.pop("urdf", None)
-    data = load_env_dict(BASE_OF_CUSTOM if name == CUSTOM else name)
     if urdf is not None:
-        data["robot"] = str(urdf)
+        overrides["robot"] = str(urdf)
+    data = load_env_dict(BASE_OF_CUSTOM if name == CUSTOM else name)
+    robot = overrides.get("robot")
+    if robot is not None and robot != data.get("robot", EnvConfig.robot):
+        data = {key: value for key, value in data.items() if key not in ROBOT_SPECIFIC}
+        rewards = dict(data.get("rewards", {}))
+        rewards["scales"] = {**rewards.get("scales", RewardConfig().scales), "gait_contact": 0.0}
+        data["rewards"] = rewards
     return build(EnvConfig, merge(data, overrides), where=f"env '{name}'")
 
 

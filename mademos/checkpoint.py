@@ -3,7 +3,9 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -61,3 +63,16 @@ def load(path: Path) -> dict[str, Any]:
     if not isinstance(payload, dict) or "iteration" not in payload:
         raise MademosError(f"{path}: not a mademos checkpoint (no iteration)")
     return from_saveable(payload)
+
+
+@contextlib.contextmanager
+def reading(path: Path) -> Iterator[None]:
+    """Turns a missing or mis-shaped entry met while restoring from the checkpoint at `path`
+    into one MademosError naming the file and the entry."""
+    try:
+        yield
+    except KeyError as err:
+        raise MademosError(f"{path}: the checkpoint has no entry {err}") from None
+    except (RuntimeError, ValueError, TypeError) as err:
+        detail = " ".join(str(err).split())  # load_state_dict's message spans lines
+        raise MademosError(f"{path}: the checkpoint does not fit this run: {detail}") from None

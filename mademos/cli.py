@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import signal
 import sys
 import time
 import warnings
@@ -47,8 +46,7 @@ def branches_command(args: argparse.Namespace) -> None:
 
 def train_command(args: argparse.Namespace) -> None:
     """Trains demos, ppo or mappo; writes a run directory."""
-    from mademos import train_config
-    from mademos.config import build, load_yaml, parse_assignment
+    from mademos.config import parse_assignment
     from mademos.trainer import Trainer
 
     assignments = dict(parse_assignment(text) for text in args.set)
@@ -58,37 +56,29 @@ def train_command(args: argparse.Namespace) -> None:
         "runner.seed": args.seed,
         "runner.logger": args.logger,
     }
+    if args.urdf is not None:
+        flags["env_config.robot"] = str(Path(args.urdf).resolve())
     if args.resume:
         run_dir = Path(args.resume)
-        saved = load_yaml(run_dir / "config.yaml") if run_dir.is_dir() else None
-        if saved is None:
-            raise MademosError(f"--resume {run_dir}: not a run directory")
-        config = build(train_config.TrainConfig, saved, where=f"{run_dir}/config.yaml")
-        for name, given, kept in (("env", args.env, config.env), ("algo", args.algo, config.algo)):
-            if given is not None and given != kept:
-                raise MademosError(
-                    f"--resume {run_dir} is a {kept} run, but --{name} {given} was given"
-                )
-        if not (run_dir / "checkpoints" / "last.pt").is_file():
-            raise MademosError(f"--resume {run_dir}: no checkpoints/last.pt to resume from")
-        data = set_dotted(to_dict(config), {k: v for k, v in flags.items() if v is not None})
-        config = build(train_config.TrainConfig, set_dotted(data, assignments), where="config")
-        resume = True
+        config, resume = _resumed_config(run_dir, args, flags, assignments)
     else:
-        config = train_config.resolve(
-            args.algo or "demos", args.env or "humanoid_terrain", args.config, flags, assignments
-        )
+        config = _new_config(args, flags, assignments)
         stamp = time.strftime("%Y%m%d-%H%M%S")
         run_dir = Path(
             args.run_dir or f"runs/{config.env}-{config.algo}-s{config.runner.seed}-{stamp}"
         )
-        if run_dir.exists() and any(run_dir.iterdir()):
+        if run_dir.is_dir() and any(run_dir.iterdir()):
             raise MademosError(
                 f"run directory {run_dir} is not empty; use --resume {run_dir} to continue it"
             )
         resume = False
     trainer = Trainer(config, run_dir, resume=resume)
-    signal.signal(signal.SIGTERM, _interrupt)
+    if args.urdf is not None and not args.resume:
+        print(
+            f"mademos: {args.urdf} has no reference gait: its style reward is gait_pose, holding "
+            "its standing pose (gait_contact is off)",
+            file=sys.stderr,
+        )
     try:
         print(
             f"mademos: training {config.algo} on {config.env} with {config.runner.num_envs} robots "
@@ -98,16 +88,62 @@ def train_command(args: argparse.Namespace) -> None:
         trainer.train()
     except KeyboardInterrupt:
         print(
-            f"mademos: stopped; checkpoint saved, continue with --resume {run_dir}", file=sys.stderr
+            f"mademos: stopped at once; the last checkpoint is kept, continue with --resume "
+            f"{run_dir}",
+            file=sys.stderr,
         )
         raise SystemExit(130) from None
     finally:
         trainer.close()
+    if trainer.stopped:
+        print(
+            f"mademos: stopped at iteration {trainer.iteration} with a checkpoint; continue "
+            f"with --resume {run_dir}",
+            file=sys.stderr,
+        )
+        raise SystemExit(130)
     print(run_dir)
 
 
-def _interrupt(signum, frame) -> None:
-    raise KeyboardInterrupt
+def _new_config(args: argparse.Namespace, flags: dict, assignments: dict):
+    from mademos import train_config
+    from mademos.envs.registry import CUSTOM
+
+    env = args.env or (CUSTOM if args.urdf is not None else "humanoid_terrain")
+    return train_config.resolve(args.algo or "demos", env, args.config, flags, assignments)
+
+
+def _resumed_config(run_dir: Path, args: argparse.Namespace, flags: dict, assignments: dict):
+    """The config of the run in `run_dir` with the new flags and `--set` values, and whether
+    there is a checkpoint to resume from (a run stopped before its first save starts again)."""
+    from mademos import train_config
+    from mademos.config import build, load_yaml
+
+    if not (run_dir / "config.yaml").is_file():
+        raise MademosError(f"--resume {run_dir}: not a run directory (no config.yaml)")
+    saved = load_yaml(run_dir / "config.yaml")
+    config = build(train_config.TrainConfig, saved, where=f"{run_dir}/config.yaml")
+    for name, given, kept in (("env", args.env, config.env), ("algo", args.algo, config.algo)):
+        if given is not None and given != kept:
+            raise MademosError(
+                f"--resume {run_dir} is a {kept} run, but --{name} {given} was given"
+            )
+    if args.num_envs is not None and args.num_envs != config.runner.num_envs:
+        raise MademosError(
+            f"--resume {run_dir}: a run resumes with the {config.runner.num_envs} robots it was "
+            f"started with, not --num-envs {args.num_envs}"
+        )
+    data = set_dotted(to_dict(config), {k: v for k, v in flags.items() if v is not None})
+    config = build(train_config.TrainConfig, set_dotted(data, assignments), where="config")
+    if (run_dir / "checkpoints" / "last.pt").is_file():
+        return config, True
+    print(
+        f"mademos: {run_dir} stopped before its first checkpoint; starting it again",
+        file=sys.stderr,
+    )
+    for stale in ("metrics.csv", "config.yaml"):
+        (run_dir / stale).unlink(missing_ok=True)
+    return config, False
 
 
 def eval_command(args: argparse.Namespace) -> None:
@@ -197,7 +233,17 @@ def build_parser() -> argparse.ArgumentParser:
 
     train = commands.add_parser("train", help="train demos, ppo or mappo on an env")
     train.add_argument("--algo", choices=["demos", "ppo", "mappo"], help="default: demos")
-    train.add_argument("--env", help="a registered env (default: humanoid_terrain)")
+    train.add_argument(
+        "--env",
+        help="a registered env (default: humanoid_terrain; with --urdf: terrain, the default "
+        "terrain env)",
+    )
+    train.add_argument(
+        "--urdf",
+        metavar="PATH",
+        help="train this robot instead of the env's own (its gait, feet and contact links are "
+        "dropped: they name the other robot's joints)",
+    )
     train.add_argument("--num-envs", type=positive_int, help="robots simulated together")
     train.add_argument("--steps", type=positive_int, help="total environment steps")
     train.add_argument("--seed", type=int)

@@ -28,7 +28,11 @@ from mademos.policies import ActionSplitter
 
 
 class EpisodeTracker:
-    """Per-robot returns and lengths; statistics of the episodes that ended this iteration."""
+    """Per-robot returns and lengths; statistics of the episodes that ended this iteration.
+
+    An episode ends in one of three ways, counted apart: a fall (terminated), a timeout
+    (truncated by the time limit) or a diverged simulation (the robot was reset).
+    """
 
     def __init__(self, num_envs: int):
         self.returns = np.zeros(num_envs)
@@ -40,16 +44,26 @@ class EpisodeTracker:
         self.finished_lengths: list[int] = []
         self.fell = 0
         self.timed_out = 0
+        self.diverged = 0
 
-    def step(self, reward: np.ndarray, terminated: np.ndarray, truncated: np.ndarray) -> None:
+    def step(
+        self,
+        reward: np.ndarray,
+        terminated: np.ndarray,
+        truncated: np.ndarray,
+        diverged: np.ndarray,
+    ) -> None:
+        """Adds one step of rewards [N] and the episode ends [N] (bool)."""
         self.returns += reward
         self.lengths += 1
         done = np.flatnonzero(terminated | truncated)
         if len(done):
             self.finished_returns += self.returns[done].tolist()
             self.finished_lengths += self.lengths[done].tolist()
-            self.fell += int(terminated[done].sum())
-            self.timed_out += int((truncated[done] & ~terminated[done]).sum())
+            fell, broke = terminated[done], diverged[done]
+            self.fell += int(fell.sum())
+            self.diverged += int(broke.sum())
+            self.timed_out += int((truncated[done] & ~fell & ~broke).sum())
             self.returns[done] = 0.0
             self.lengths[done] = 0
 
@@ -62,6 +76,7 @@ class EpisodeTracker:
             "episode_length": float(np.mean(self.finished_lengths)) if count else nan,
             "fall_rate": self.fell / count if count else nan,
             "timeout_rate": self.timed_out / count if count else nan,
+            "diverged_rate": self.diverged / count if count else nan,
         }
 
 
@@ -213,8 +228,9 @@ class RolloutCollector:
         agent = env.agents[0]
         reward, info = rewards[agent], infos[agent]
         terminated, truncated = terminations[agent], truncations[agent]
-        self.episodes.step(reward, terminated, truncated)
-        bootstrapped = reward + self._timeout_values(info, terminated, truncated)
+        diverged = info["diverged"]
+        self.episodes.step(reward, terminated, truncated, diverged)
+        bootstrapped = reward + self._timeout_values(info, terminated, truncated & ~diverged)
         self.storage.add(
             obs=step.obs,
             states=step.states,
@@ -240,15 +256,16 @@ class RolloutCollector:
         )
 
     def _timeout_values(
-        self, info: dict, terminated: np.ndarray, truncated: np.ndarray
+        self, info: dict, terminated: np.ndarray, timed_out: np.ndarray
     ) -> np.ndarray:
         """gamma * V(final state) for robots whose episode was cut by the time limit: the
-        return continues past a timeout, so it is bootstrapped rather than ended."""
+        return continues past a timeout, so it is bootstrapped rather than ended. A diverged
+        robot is not among `timed_out`: its final state is the one after its reset."""
         extra = np.zeros(len(terminated))
         if "done_ids" not in info:
             return extra
         ids = info["done_ids"]
-        cut = truncated[ids] & ~terminated[ids]
+        cut = timed_out[ids] & ~terminated[ids]
         if cut.any():
             values = self._values_of_raw_states(info["final_state"][cut]).cpu().numpy()
             extra[ids[cut]] = self.config.gamma * values
@@ -260,7 +277,7 @@ class RolloutCollector:
             "reward": reward.mean(),
             "forward_velocity": info["forward_velocity"].mean(),
             "target_velocity": info["target_velocity"].mean(),
-            "diverged": float(info["diverged"]),
+            "diverged": float(np.count_nonzero(info["diverged"])),
             **{f"reward/{k}": v.mean() for k, v in info["reward_terms"].items()},
         }
         if "terrain_level" in info:

@@ -22,3 +22,19 @@ class UrdfError(MademosError):
 
 class ConfigError(MademosError):
     """A config value that is missing, unknown or out of range; the message names the key."""
+
+
+class UnknownAgentError(MademosError, KeyError):
+    """An agent name that is not one of the env's agents (a KeyError, as for a dict lookup).
+
+    Args:
+        agent: the name asked for.
+        agents: the env's agents.
+    """
+
+    def __init__(self, agent: object, agents: list[str]):
+        self.agent, self.agents = agent, list(agents)
+        super().__init__(f"unknown agent {agent!r}; agents: {', '.join(self.agents)}")
+
+    def __str__(self) -> str:  # KeyError would print the message's repr
+        return str(self.args[0])

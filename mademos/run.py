@@ -89,8 +89,10 @@ def load_run(run_dir: str | Path, checkpoint: str = "last") -> LoadedRun:
     run_dir = Path(run_dir)
     if not (run_dir / "config.yaml").is_file():
         raise MademosError(f"{run_dir}: not a mademos run directory (no config.yaml)")
-    payload = checkpoints.load(checkpoint_path(run_dir, checkpoint))
-    config = build(TrainConfig, payload["config"], where=f"{run_dir} checkpoint config")
+    path = checkpoint_path(run_dir, checkpoint)
+    payload = checkpoints.load(path)
+    with checkpoints.reading(path):
+        config = build(TrainConfig, payload["config"], where=f"{path} config")
 
     def env_factory(num_envs: int = 1, **overrides: Any) -> BatchedMultiAgentEnv:
         return make_env(config, num_envs, **overrides)
@@ -99,7 +101,8 @@ def load_run(run_dir: str | Path, checkpoint: str = "last") -> LoadedRun:
     actor_critic = make_policy(config, probe)
     observation_index = dict(probe.observation_index)
     probe.close()
-    actor_critic.load_state_dict(payload["policy"])
+    with checkpoints.reading(path):
+        actor_critic.load_state_dict(payload["policy"])
     actor_critic.eval()
     obs_dim = actor_critic.obs_normalizer.mean.shape[0]
 

@@ -104,6 +104,21 @@ class TrainConfig:
     def __post_init__(self):
         if self.algo not in ALGOS:
             raise ValueError(f"unknown algorithm '{self.algo}'; choose one of {', '.join(ALGOS)}")
+        for name, sizes in (
+            ("actor_hidden", self.actor_hidden),
+            ("critic_hidden", self.critic_hidden),
+        ):
+            if not sizes or min(sizes) < 1:
+                raise ValueError(f"{name} must be a non-empty list of positive sizes, got {sizes}")
+        if self.connection_threshold < 0:
+            raise ValueError(f"connection_threshold must be >= 0, got {self.connection_threshold}")
+        samples = self.runner.num_envs * self.ppo.steps_per_env
+        if self.ppo.minibatches > samples:
+            raise ValueError(
+                f"ppo.minibatches {self.ppo.minibatches} is more than the rollout's {samples} "
+                f"samples (runner.num_envs {self.runner.num_envs} x ppo.steps_per_env "
+                f"{self.ppo.steps_per_env}): every minibatch would be empty"
+            )
 
 
 def config_file(*parts: str) -> Path:

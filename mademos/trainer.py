@@ -25,10 +25,11 @@ from mademos.collector import RolloutCollector
 from mademos.config import to_dict
 from mademos.envs.multiagent import BatchedMultiAgentEnv
 from mademos.envs.registry import make
-from mademos.errors import ConfigError
+from mademos.errors import ConfigError, MademosError
 from mademos.loggers import CsvLogger, WandbLogger
 from mademos.plots import connection_grid, learning_curve, read_metrics
 from mademos.policies import ACTION_MODES, make_policy
+from mademos.stop_signals import StopRequest
 from mademos.train_config import COMPILE_MIN_ITERATIONS, TrainConfig
 
 
@@ -101,13 +102,12 @@ class Trainer:
         self.checkpoints = self.run_dir / "checkpoints"
         self.metrics = CsvLogger(self.run_dir / "metrics.csv")
         self.wandb_id: str | None = None
+        self.stopped = False  # train() returned early on a stop request
         if resume:
-            self._restore(checkpoint.load(self.checkpoints / "last.pt"))
+            last = self.checkpoints / "last.pt"
+            self._restore(checkpoint.load(last), last)
         else:
-            self.run_dir.mkdir(parents=True, exist_ok=True)
-            (self.run_dir / "config.yaml").write_text(
-                yaml.safe_dump(to_dict(config), sort_keys=False)
-            )
+            self._create_run_dir()
             self.collector.reset(r.seed)
         self.wandb = (
             WandbLogger(self.run_dir, self.run_dir.name, to_dict(config), self.wandb_id)
@@ -116,11 +116,31 @@ class Trainer:
         )
         if self.wandb is not None:
             self.wandb_id = self.wandb.run_id
+        if not resume:
+            self.save()  # iteration 0: a run stopped before its first save still resumes
+
+    def _create_run_dir(self) -> None:
+        if self.run_dir.exists() and not self.run_dir.is_dir():
+            raise MademosError(f"run directory {self.run_dir} is a file")
+        try:
+            self.run_dir.mkdir(parents=True, exist_ok=True)
+            (self.run_dir / "config.yaml").write_text(
+                yaml.safe_dump(to_dict(self.config), sort_keys=False)
+            )
+        except OSError as err:
+            raise MademosError(
+                f"cannot create run directory {self.run_dir}: {err.strerror}"
+            ) from None
 
     # -- the loop ------------------------------------------------------------------------------
 
     def train(self) -> Path:
-        """Runs the remaining iterations; returns the run directory."""
+        """Runs the remaining iterations; returns the run directory.
+
+        SIGINT or SIGTERM stops it at the next iteration boundary with a checkpoint there
+        (`stopped` is then true), so that a resumed run continues exactly; a second signal
+        stops at once, keeping the last checkpoint.
+        """
         bar = tqdm(
             total=self.iterations * self.batch_steps,
             initial=self.iteration * self.batch_steps,
@@ -132,26 +152,26 @@ class Trainer:
         if self.collector.act.compiled:
             bar.set_postfix_str("compiling the networks (once, about 15 s)")
         try:
-            while self.iteration < self.iterations:
-                row = self.run_iteration()
-                bar.update(self.batch_steps)
-                bar.set_postfix(
-                    reward=f"{row['reward']:.3f}", steps_per_s=f"{row['steps_per_s']:,.0f}"
-                )
-                if (
-                    self.iteration % self.config.runner.save_interval == 0
-                    or self.iteration == self.iterations
-                ):
-                    self.save()
-        except KeyboardInterrupt:
-            # stopped by the user or SIGTERM: keep the work done since the last checkpoint
-            self.save()
-            raise
+            with StopRequest() as stop:
+                while self.iteration < self.iterations and not stop.requested:
+                    row = self.run_iteration()
+                    bar.update(self.batch_steps)
+                    bar.set_postfix(
+                        reward=f"{row['reward']:.3f}", steps_per_s=f"{row['steps_per_s']:,.0f}"
+                    )
+                    if (
+                        stop.requested
+                        or self.iteration % self.config.runner.save_interval == 0
+                        or self.iteration == self.iterations
+                    ):
+                        self.save()
+                self.stopped = stop.requested
         finally:
             bar.close()
             if self.wandb is not None:
                 self.wandb.close()
-        self.make_plots()
+        if not self.stopped:
+            self.make_plots()
         return self.run_dir
 
     def run_iteration(self) -> dict[str, float]:
@@ -210,16 +230,17 @@ class Trainer:
             old.unlink()
         return path
 
-    def _restore(self, payload: dict[str, Any]) -> None:
-        self.policy.load_state_dict(payload["policy"])
-        self.ppo.optimizer.load_state_dict(payload["optimizer"])
-        self.ppo.learning_rate = payload["learning_rate"]
-        self.env.load_state_dict(payload["env"])
-        self.collector.obs = payload["obs"]
-        self.collector.episodes.returns[:] = payload["episodes"]["returns"]
-        self.collector.episodes.lengths[:] = payload["episodes"]["lengths"]
-        torch.set_rng_state(payload["torch_rng"])
-        self.generator.set_state(payload["generator"])
+    def _restore(self, payload: dict[str, Any], path: Path) -> None:
+        with checkpoint.reading(path):
+            self.policy.load_state_dict(payload["policy"])
+            self.ppo.optimizer.load_state_dict(payload["optimizer"])
+            self.ppo.learning_rate = payload["learning_rate"]
+            self.env.load_state_dict(payload["env"])
+            self.collector.obs = payload["obs"]
+            self.collector.episodes.returns[:] = payload["episodes"]["returns"]
+            self.collector.episodes.lengths[:] = payload["episodes"]["lengths"]
+            torch.set_rng_state(payload["torch_rng"])
+            self.generator.set_state(payload["generator"])
         self.iteration = int(payload["iteration"])
         self.wandb_id = payload.get("wandb_id")
         self.metrics.truncate_after(self.iteration)

@@ -119,3 +119,29 @@ def test_stored_values_are_the_critic_on_the_stored_states(tmp_path):
     with torch.no_grad():
         expected = trainer.policy.critic(states.reshape(-1, states.shape[-1]))
     torch.testing.assert_close(trainer.storage.values, expected.reshape(states.shape[:2]))
+
+
+def test_a_diverged_robot_is_counted_apart_and_not_bootstrapped(tmp_path, monkeypatch):
+    trainer = make_trainer(tmp_path / "run", "ppo", **{"runner.precision": "float32"})
+    env, step = trainer.env, trainer.env.step
+    raw_rewards = []
+
+    def step_with_faults(actions):
+        if len(raw_rewards) == 5:
+            env.env.sim.state[3, env.env.sim.slices["qvel"]] = np.nan  # robot 3 diverges
+            env.env.episode_step[4] = env.env.max_episode_steps - 1  # robot 4 times out
+        result = step(actions)
+        raw_rewards.append(result[1][env.agents[0]])
+        return result
+
+    monkeypatch.setattr(env, "step", step_with_faults)
+    trainer.collector.collect()
+    trainer.close()
+    stored = trainer.storage.rewards[5].numpy()
+    assert stored[3] == pytest.approx(raw_rewards[5][3])  # not bootstrapped
+    assert stored[4] > raw_rewards[5][4] + 1e-3 or stored[4] < raw_rewards[5][4] - 1e-3
+    assert trainer.storage.dones[5, 3] == trainer.storage.dones[5, 4] == 1.0
+    summary = trainer.collector.episodes.summary()
+    assert summary["episodes"] == 2
+    assert summary["diverged_rate"] == summary["timeout_rate"] == 0.5
+    assert summary["fall_rate"] == 0.0

@@ -10,7 +10,7 @@ import pytest
 import torch
 
 from mademos import ConfigError, MademosError, train_config
-from mademos.checkpoint import load
+from mademos.checkpoint import load, save_atomic
 from mademos.cli import main
 from mademos.config import build, load_yaml
 from mademos.run import evaluate, load_run
@@ -211,6 +211,12 @@ def test_a_failing_logger_never_stops_training(tmp_path, monkeypatch):
         (["--set", "env_config.terrain.min_step=0.5"], "need 0 <= min_step <= max_step"),
         (["--set", "runner.precision=float16"], "precision must be one of"),
         (["--set", "runner.rollout_threads=-1"], "rollout_threads must be at least 0"),
+        (
+            ["--num-envs", "16", "--set", "ppo.minibatches=1000"],
+            "ppo.minibatches 1000 is more than the rollout's 384 samples",
+        ),
+        (["--set", "actor_hidden=[256, 0]"], "actor_hidden must be a non-empty list"),
+        (["--resume", "/nonexistent/run"], "not a run directory (no config.yaml)"),
     ],
 )
 def test_bad_configs_fail_clearly_before_any_work(args, message, tmp_path, capsys):
@@ -249,17 +255,17 @@ def test_unknown_algorithm_in_resolve():
         train_config.resolve("sac", "quadruped_flat")
 
 
-def test_an_interrupted_run_keeps_a_resumable_checkpoint(tmp_path, monkeypatch):
+def test_an_exception_mid_run_keeps_the_last_boundary_checkpoint(tmp_path, monkeypatch):
     run = tmp_path / "run"
-    trainer = Trainer(config("ppo", iterations=5, **{"runner.save_interval": 50}), run)
+    trainer = Trainer(config("ppo", iterations=5, **{"runner.save_interval": 2}), run)
     original = trainer.run_iteration
 
-    def interrupted():
-        if trainer.iteration == 2:
-            raise KeyboardInterrupt
+    def fails():
+        if trainer.iteration == 3:
+            raise KeyboardInterrupt  # raised by code, not a signal: nothing half-done is saved
         return original()
 
-    monkeypatch.setattr(trainer, "run_iteration", interrupted)
+    monkeypatch.setattr(trainer, "run_iteration", fails)
     with pytest.raises(KeyboardInterrupt):
         trainer.train()
     trainer.close()
@@ -268,6 +274,62 @@ def test_an_interrupted_run_keeps_a_resumable_checkpoint(tmp_path, monkeypatch):
     resumed.train()
     resumed.close()
     assert [r["iteration"] for r in rows(run)] == ["1", "2", "3", "4", "5"]
+
+
+def test_resume_keeps_metrics_whole_when_killed_while_rewriting_them(tmp_path, monkeypatch):
+    run = tmp_path / "run"
+    trainer = Trainer(config("ppo", iterations=3, **{"runner.save_interval": 2}), run)
+    trainer.train()
+    trainer.close()
+    before = (run / "metrics.csv").read_text()
+
+    def killed(self, rows):
+        raise OSError("killed")
+
+    monkeypatch.setattr(csv.DictWriter, "writerows", killed)
+    with pytest.raises(OSError, match="killed"):
+        Trainer(trainer.config, run, resume=True)
+    assert (run / "metrics.csv").read_text() == before
+
+
+@pytest.mark.parametrize(
+    ("change", "message", "evaluable"),
+    [
+        (lambda p: p.pop("optimizer"), "the checkpoint has no entry 'optimizer'", True),
+        (
+            lambda p: p["policy"].update({next(iter(p["policy"])): torch.zeros(3, 3)}),
+            "the checkpoint does not fit this run: Error(s) in loading state_dict",
+            False,
+        ),
+    ],
+)
+def test_a_damaged_checkpoint_is_one_clear_line(change, message, evaluable, tmp_path, capsys):
+    run = trained_run(tmp_path / "run", "demos")
+    payload = load(run / "checkpoints" / "last.pt")
+    change(payload)
+    save_atomic(payload, run / "checkpoints" / "last.pt")
+    assert main(["train", "--resume", str(run)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1
+    assert main(["eval", str(run), "--num-envs", "2"]) == (0 if evaluable else 2)
+    if not evaluable:  # evaluation needs the policy, not the optimizer
+        assert message in capsys.readouterr().err
+
+
+def test_resume_with_another_number_of_robots_is_refused(tmp_path, capsys):
+    run = trained_run(tmp_path / "run", "ppo")
+    assert main(["train", "--resume", str(run), "--num-envs", "4"]) == 2
+    assert "resumes with the 16 robots it was started with" in capsys.readouterr().err
+
+
+def test_a_run_directory_that_is_a_file_or_cannot_be_made_is_one_clear_line(tmp_path, capsys):
+    afile = tmp_path / "file"
+    afile.write_text("x")
+    quick = ["--num-envs", "4", "--steps", "96", "--env", "quadruped_flat"]
+    assert main(["train", *quick, "--run-dir", str(afile)]) == 2
+    assert f"run directory {afile} is a file" in capsys.readouterr().err
+    assert main(["train", *quick, "--run-dir", str(afile / "run")]) == 2
+    assert f"cannot create run directory {afile / 'run'}" in capsys.readouterr().err
 
 
 def test_same_seed_same_run(tmp_path):
@@ -394,3 +456,18 @@ def test_only_runs_long_enough_to_earn_back_compiling_are_compiled(iterations, c
     assert trainer.ppo.minibatch_losses.compiled is compiled
     assert trainer.collector.act.compiled is compiled
     assert trainer.collector.rollout_values.compiled is compiled
+
+
+def test_cli_trains_evaluates_and_resumes_a_urdf_given_with_urdf(write_urdf, tmp_path, capsys):
+    from tests.envs.test_registry import TWO_LEGS
+
+    urdf, run = write_urdf(TWO_LEGS), tmp_path / "run"
+    quick = ["--num-envs", "4", "--set", "runner.progress=false"]
+    assert main(["train", "--urdf", str(urdf), *quick, "--steps", "96", "--run-dir", str(run)]) == 0
+    assert "has no reference gait: its style reward is gait_pose" in capsys.readouterr().err
+    saved = load_yaml(run / "config.yaml")
+    assert saved["env"] == "terrain" and saved["env_config"]["robot"] == str(urdf.resolve())
+    assert main(["train", "--resume", str(run), "--steps", "192"]) == 0
+    assert [r["iteration"] for r in rows(run)] == ["1", "2"]
+    assert main(["eval", str(run), "--num-envs", "2", "--json"]) == 0
+    assert '"iteration": 2' in capsys.readouterr().out

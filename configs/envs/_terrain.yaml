@@ -1,4 +1,5 @@
-# Any URDF on heightfield terrain: make("terrain", urdf=PATH). No reference gait (the style
-# terms then reward holding the standing pose); falls end episodes through the root link.
+# Any URDF on heightfield terrain: make("terrain", urdf=PATH). No reference gait: for any robot
+# but this file's own, the style reward is gait_pose holding the standing pose and gait_contact
+# is off (envs/registry.py); falls end episodes through the root link.
 robot: quadruped
 terrain: {}

@@ -70,7 +70,7 @@ def test_step_info_carries_terms_velocity_and_falls(quadruped):
         assert values.shape == (4,)
     np.testing.assert_allclose(info["target_velocity"], 0.6)
     assert info["forward_velocity"].shape == (4,) and info["fell"].dtype == bool
-    assert info["diverged"] == 0
+    assert info["diverged"].dtype == bool and not info["diverged"].any()
 
 
 def test_reset_by_index_leaves_others_alone(quadruped):
@@ -119,12 +119,12 @@ def test_diverging_robot_is_reset_and_counted():
     qvel = env.sim.slices["qvel"]
     env.sim.state[1, qvel] = np.nan
     obs, _, terminated, truncated, info = env.step(zeros(env))
-    assert info["diverged"] == 1
+    assert info["diverged"].tolist() == [False, True, False]
     assert truncated.tolist() == [False, True, False] and not terminated.any()
     assert np.isfinite(env.sim.state).all() and np.isfinite(obs).all()
     env.sim.state[2, qvel.start + 7] = 1e6  # far too fast
     _, _, _, truncated, info = env.step(zeros(env))
-    assert info["diverged"] == 1 and truncated[2]
+    assert info["diverged"].tolist() == [False, False, True] and truncated[2]
     env.close()
 
 

@@ -7,6 +7,7 @@ import pytest
 
 from mademos.envs import BatchedMultiAgentEnv, make, parallel_env
 from mademos.envs.multiagent import BranchActions
+from mademos.errors import MademosError
 
 R = "revolute"
 WAIST_ROBOT = [
@@ -72,6 +73,11 @@ def test_bounds_are_per_motor():
         ),
         ({"left_arm": np.zeros((2, 3)), "right_arm": np.zeros((2, 4))}, "shape"),
         ({"left_arm": np.full((2, 4), np.nan), "right_arm": np.zeros((2, 4))}, "NaN"),
+        (
+            {"left_arm": np.full((2, 4), 1e308), "right_arm": np.full((2, 4), 1e308)},
+            "the sum of the agents' actions overflows; largest magnitudes: left_arm 1e[+]308, "
+            "right_arm 1e[+]308",
+        ),
     ],
 )
 def test_bad_actions_get_a_clear_error(waist_env, actions, message):
@@ -114,3 +120,16 @@ def test_single_robot_env_matches_the_batched_env_with_one_robot(mode):
         assert rewards["FL_leg"] == batched_rewards["FL_leg"][0]
     single.close()
     batched.close()
+
+
+def test_an_unknown_agent_is_a_clear_key_error(waist_env):
+    batched = BatchedMultiAgentEnv(waist_env, "global")
+    single = parallel_env("humanoid_flat")
+    humanoid = "left_arm, right_arm, left_leg, right_leg"
+    for env, agents in ((batched, "left_arm, right_arm"), (single, humanoid)):
+        for space in (env.observation_space, env.action_space):
+            with pytest.raises(KeyError) as error:
+                space("tail")
+            assert isinstance(error.value, MademosError)
+            assert str(error.value).startswith(f"unknown agent 'tail'; agents: {agents}")
+    single.close()
