@@ -1,13 +1,11 @@
 """mademos: DEMOS (decentralized motor skill learning) for legged robots, on PettingZoo."""
 
-import os
-
-# Offscreen rendering without a display: MuJoCo picks its OpenGL backend when first imported.
-if "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
-    os.environ["MUJOCO_GL"] = "osmesa"
-
 from mademos.errors import ConfigError, MademosError, UrdfError
+from mademos.gl_backend import choose_mujoco_gl
 from mademos.robot import Motor, Robot
+
+# before anything imports MuJoCo, which reads MUJOCO_GL once (nothing above imports it)
+choose_mujoco_gl()
 
 
 def load_run(run_dir, checkpoint="last"):

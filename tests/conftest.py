@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
-# MuJoCo picks its OpenGL backend when first imported; test modules may import it first.
-if "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
-    os.environ["MUJOCO_GL"] = "osmesa"
-
 import pytest
+
+# MuJoCo picks its OpenGL backend when first imported, and test modules may import it before
+# mademos: importing mademos first chooses the headless backend (mademos.gl_backend)
+import mademos  # noqa: F401
 
 INERTIAL = (
     '<inertial><mass value="{mass}"/>'

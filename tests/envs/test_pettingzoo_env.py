@@ -13,17 +13,6 @@ CASES = [(name, mode) for name in registered() for mode in ("global", "local")]
 pytestmark = pytest.mark.filterwarnings("ignore:.*(infinity|recommend agents).*:UserWarning")
 
 
-def opengl_available() -> bool:
-    try:
-        env = parallel_env("quadruped_flat", render_mode="rgb_array")
-        env.reset(seed=0)
-        env.render()
-        env.close()
-    except Exception:
-        return False
-    return True
-
-
 @pytest.mark.parametrize(("name", "mode"), CASES)
 def test_parallel_api(name, mode):
     parallel_api_test(parallel_env(name, action_mode=mode, seed=0), num_cycles=60)
@@ -39,7 +28,6 @@ def test_seeded_resets_are_reproducible(name, mode):
     parallel_seed_test(lambda: parallel_env(name, action_mode=mode))
 
 
-@pytest.mark.skipif(not opengl_available(), reason="no OpenGL backend (install OSMesa: libosmesa6)")
 @pytest.mark.parametrize(("name", "mode"), CASES)
 def test_rgb_array_rendering(name, mode):
     def make(render_mode=None):
@@ -80,4 +68,20 @@ def test_agents_leave_when_the_episode_ends():
         env.step(zero)
     env.reset()
     assert env.agents == env.possible_agents
+    env.close()
+
+
+def test_rendered_frames_show_the_robot_and_follow_its_motion():
+    env = parallel_env("humanoid_flat", render_mode="rgb_array", seed=0)
+    env.reset(seed=0)
+    first = env.render()
+    assert first.dtype == np.uint8 and first.shape[2] == 3
+    assert first.std() > 10  # not a blank or constant image
+    bend = {a: np.full(env.action_space(a).shape, 0.3, dtype=np.float32) for a in env.agents}
+    for _ in range(8):  # every joint bent away from the standing pose, still upright
+        env.step(bend)
+    assert env.agents
+    moved = env.render()
+    changed = np.abs(moved.astype(int) - first.astype(int)).max(axis=2) > 30
+    assert changed.mean() > 0.005  # the limbs moved in the picture
     env.close()
