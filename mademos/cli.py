@@ -151,8 +151,18 @@ def eval_command(args: argparse.Namespace) -> None:
     from mademos.run import evaluate, load_run
 
     run = load_run(args.run_dir, args.checkpoint)
-    result = evaluate(run, num_envs=args.num_envs, seed=args.seed, terrain_level=args.terrain_level)
-    result.update(run.checkpoint)
+    measured = evaluate(
+        run, num_envs=args.num_envs, seed=args.seed, terrain_level=args.terrain_level
+    )
+    result = {
+        "env": run.config.env,
+        "algo": run.config.algo,
+        "num_envs": args.num_envs,
+        "seed": args.seed,
+        "terrain_level": args.terrain_level,
+        **measured,
+        **run.checkpoint,
+    }
     print(
         json.dumps(result, indent=2)
         if args.json

@@ -55,3 +55,31 @@ def write_urdf(tmp_path: Path):
         return path
 
     return write
+
+
+# the training config of the shared runs and of most trainer tests: float32 networks, so that
+# results do not depend on whether this CPU has bfloat16 (bfloat16 is tested on its own)
+FLOAT32 = {"runner.precision": "float32"}
+
+
+@pytest.fixture(scope="session")
+def finished_run(tmp_path_factory):
+    """finished_run(algo) -> the directory of a finished one-iteration run of `algo` (demos,
+    ppo or mappo) on quadruped_flat with 16 robots, trained once per test session. Read only:
+    a test that changes a run copies it first."""
+    from mademos import train_config
+    from mademos.trainer import Trainer
+
+    runs: dict[str, Path] = {}
+
+    def get(algo: str) -> Path:
+        if algo not in runs:
+            flags = {"runner.num_envs": 16, "runner.total_steps": 384, "runner.progress": False}
+            config = train_config.resolve(algo, "quadruped_flat", flags=flags, assignments=FLOAT32)
+            trainer = Trainer(config, tmp_path_factory.mktemp(algo) / "run")
+            trainer.train()
+            trainer.close()
+            runs[algo] = trainer.run_dir
+        return runs[algo]
+
+    return get

@@ -6,15 +6,44 @@ import json
 
 import pytest
 
+from mademos import bench
 from mademos.bench import bench_env
 from mademos.cli import main
+from mademos.envs.locomotion import LocomotionEnv
+from mademos.envs.sim import BatchedSim
 
 
-def test_bench_env_reports_both_rates_and_their_ratio():
-    result = bench_env("quadruped_flat", num_envs=8, threads=1, seconds=0.2)
-    assert result.env_steps_per_s > 0 and result.raw_steps_per_s >= result.env_steps_per_s
-    assert result.ratio == pytest.approx(result.env_steps_per_s / result.raw_steps_per_s)
-    assert 0 < result.ratio <= 1
+class FakeClock:
+    """A perf_counter that moves only when told: physics 4 ms and the rest of a step 1 ms."""
+
+    def __init__(self):
+        self.now = 0.0
+
+    def perf_counter(self):
+        return self.now
+
+
+def test_bench_env_times_physics_and_the_whole_step_apart(monkeypatch):
+    clock = FakeClock()
+    monkeypatch.setattr(bench, "time", clock)
+    physics, step = BatchedSim.step, LocomotionEnv.step
+
+    def slow_physics(sim, ctrl):
+        clock.now += 0.004
+        return physics(sim, ctrl)
+
+    def slow_step(env, actions):
+        result = step(env, actions)
+        clock.now += 0.001
+        return result
+
+    monkeypatch.setattr(BatchedSim, "step", slow_physics)
+    monkeypatch.setattr(LocomotionEnv, "step", slow_step)
+    result = bench_env("quadruped_flat", num_envs=8, threads=1, seconds=0.05)
+    # 10 steps of 8 robots: 40 ms of physics in 50 ms
+    assert result.raw_steps_per_s == pytest.approx(8 / 0.004)
+    assert result.env_steps_per_s == pytest.approx(8 / 0.005)
+    assert result.ratio == pytest.approx(0.8)
 
 
 def test_bench_json_keys(capsys):

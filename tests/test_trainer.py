@@ -3,19 +3,24 @@
 from __future__ import annotations
 
 import csv
+import json
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
 import torch
 
 from mademos import ConfigError, MademosError, train_config
+from mademos.algos.acceleration import network_precision
 from mademos.checkpoint import load, save_atomic
 from mademos.cli import main
 from mademos.config import build, load_yaml
+from mademos.envs.locomotion import LocomotionEnv
 from mademos.run import evaluate, load_run
 from mademos.train_config import COMPILE_MIN_ITERATIONS
 from mademos.trainer import Trainer, pick_device
+from tests.conftest import FLOAT32
 
 EASY = {"env_config.episode_length_s": 5.0}
 TIMING = {"steps_per_s", "collect_s", "update_s"}
@@ -25,16 +30,13 @@ def config(algo, num_envs=16, iterations=2, **assignments):
     steps = 24 * num_envs * iterations
     flags = {"runner.num_envs": num_envs, "runner.total_steps": steps, "runner.progress": False}
     return train_config.resolve(
-        algo, "quadruped_flat", flags=flags, assignments={**EASY, **assignments}
+        algo, "quadruped_flat", flags=flags, assignments={**FLOAT32, **EASY, **assignments}
     )
 
 
-def trained_run(run_dir, algo):
-    """A finished one-iteration run of `algo` in `run_dir`."""
-    trainer = Trainer(config(algo, iterations=1), run_dir)
-    trainer.train()
-    trainer.close()
-    return run_dir
+def copied_run(finished_run, algo, tmp_path):
+    """A copy of the session's finished `algo` run that this test may change."""
+    return Path(shutil.copytree(finished_run(algo), tmp_path / "run"))
 
 
 def rows(run_dir):
@@ -138,30 +140,40 @@ def test_resume_drops_metrics_written_after_the_checkpoint(tmp_path):
     assert [r["iteration"] for r in rows(run)] == ["1", "2", "3"]
 
 
-def test_load_run_gives_a_deterministic_masked_policy(tmp_path):
-    run = trained_run(tmp_path / "run", "demos")
-    loaded = load_run(run)
-    assert loaded.config.algo == "demos" and loaded.checkpoint["iteration"] == 1
+def test_load_run_gives_the_trained_actor_and_honours_each_mask_entry(tmp_path):
+    trainer = Trainer(config("demos", iterations=1), tmp_path / "run")
+    trainer.train()
+    trainer.close()
+    loaded = load_run(tmp_path / "run")
+    assert loaded.config == trainer.config
+    assert loaded.checkpoint == {"iteration": 1, "env_steps": 384}
     env = loaded.make_env(3)
     obs, _ = env.reset(seed=0)
-    actions = loaded.policy(obs)
-    assert actions.shape == (3, 12)
-    np.testing.assert_array_equal(actions, loaded.policy(obs))
-    loaded.actor_critic.actor.mask[:] = 0.0
-    np.testing.assert_array_equal(loaded.policy(obs), 0.0)
     env.close()
+    merged = torch.as_tensor(env.merge(obs))
+    with torch.no_grad():
+        normalized = trainer.policy.obs_normalizer(merged)
+        expected = trainer.policy.actor(normalized).numpy()
+        outputs = trainer.policy.actor.branch_outputs(normalized).numpy()  # [3, branches, 12]
+    actions = loaded.policy(obs)
+    np.testing.assert_allclose(actions, expected, rtol=1e-6, atol=1e-6)
+    loaded.actor_critic.actor.mask[1, 5] = 0.0  # cut branch 1's output to motor 5
+    cut = loaded.policy(obs)
+    np.testing.assert_allclose(actions[:, 5] - cut[:, 5], outputs[:, 1, 5], rtol=1e-5, atol=1e-6)
+    others = np.arange(12) != 5
+    np.testing.assert_array_equal(cut[:, others], actions[:, others])
 
 
-def test_evaluating_a_flat_run_on_a_terrain_row_fails_clearly(tmp_path, capsys):
-    run = trained_run(tmp_path / "run", "ppo")
+def test_evaluating_a_flat_run_on_a_terrain_row_fails_clearly(finished_run, capsys):
+    run = finished_run("ppo")
     with pytest.raises(MademosError, match="env 'quadruped_flat': terrain_level needs"):
         evaluate(load_run(run), num_envs=2, seconds=0.1, terrain_level=1)
     assert main(["eval", str(run), "--num-envs", "2", "--terrain-level", "1"]) == 2
     assert "terrain curriculum" in capsys.readouterr().err
 
 
-def test_exported_agent_policy_uses_only_its_own_observation(tmp_path):
-    run = trained_run(tmp_path / "run", "mappo")
+def test_exported_agent_policy_uses_only_its_own_observation(finished_run):
+    run = finished_run("mappo")
     loaded = load_run(run)
     policy = loaded.agent_policy()
     env = loaded.make_env(2)
@@ -244,8 +256,8 @@ def test_asking_for_a_missing_gpu_fails_before_any_work(tmp_path, capsys):
     assert not (tmp_path / "r").exists()
 
 
-def test_resume_directory_from_another_env_is_refused(tmp_path, capsys):
-    run = trained_run(tmp_path / "run", "ppo")
+def test_resume_directory_from_another_env_is_refused(finished_run, capsys):
+    run = finished_run("ppo")
     assert main(["train", "--resume", str(run), "--env", "humanoid_flat"]) == 2
     assert "is a quadruped_flat run" in capsys.readouterr().err
 
@@ -303,8 +315,10 @@ def test_resume_keeps_metrics_whole_when_killed_while_rewriting_them(tmp_path, m
         ),
     ],
 )
-def test_a_damaged_checkpoint_is_one_clear_line(change, message, evaluable, tmp_path, capsys):
-    run = trained_run(tmp_path / "run", "demos")
+def test_a_damaged_checkpoint_is_one_clear_line(
+    change, message, evaluable, finished_run, tmp_path, capsys
+):
+    run = copied_run(finished_run, "demos", tmp_path)
     payload = load(run / "checkpoints" / "last.pt")
     change(payload)
     save_atomic(payload, run / "checkpoints" / "last.pt")
@@ -316,8 +330,8 @@ def test_a_damaged_checkpoint_is_one_clear_line(change, message, evaluable, tmp_
         assert message in capsys.readouterr().err
 
 
-def test_resume_with_another_number_of_robots_is_refused(tmp_path, capsys):
-    run = trained_run(tmp_path / "run", "ppo")
+def test_resume_with_another_number_of_robots_is_refused(finished_run, capsys):
+    run = finished_run("ppo")
     assert main(["train", "--resume", str(run), "--num-envs", "4"]) == 2
     assert "resumes with the 16 robots it was started with" in capsys.readouterr().err
 
@@ -332,14 +346,68 @@ def test_a_run_directory_that_is_a_file_or_cannot_be_made_is_one_clear_line(tmp_
     assert f"cannot create run directory {afile / 'run'}" in capsys.readouterr().err
 
 
-def test_same_seed_same_run(tmp_path):
-    results = []
+def test_same_seed_same_run_bit_for_bit(tmp_path):
+    # 0.3 s episodes: every robot resets in every iteration, so the env's generator, resets
+    # and episode statistics are part of what must repeat
+    short = {"env_config.episode_length_s": 0.3}
+    results, trainers = [], []
     for name in ("a", "b"):
-        trainer = Trainer(config("demos", iterations=1), tmp_path / name)
-        row = trainer.run_iteration()
-        results.append({k: v for k, v in row.items() if k not in TIMING})
+        trainer = Trainer(config("demos", iterations=2, **short), tmp_path / name)
+        trainer.train()
         trainer.close()
-    assert results[0] == pytest.approx(results[1], nan_ok=True)
+        trainers.append(trainer)
+        results.append(
+            [{k: v for k, v in r.items() if k not in TIMING} for r in rows(trainer.run_dir)]
+        )
+    assert results[0] == results[1]
+    assert all(float(row["episodes"]) > 0 for row in results[0])
+    a, b = (t.policy.state_dict() for t in trainers)
+    assert all(torch.equal(a[name], b[name]) for name in a)
+    for key, value in trainers[0].env.env.state_dict().items():
+        np.testing.assert_array_equal(value, trainers[1].env.env.state_dict()[key], err_msg=key)
+    other = Trainer(config("demos", iterations=1, **{**short, "runner.seed": 1}), tmp_path / "c")
+    assert other.run_iteration()["reward"] != float(results[0][0]["reward"])
+    other.close()
+
+
+def test_eval_reports_the_chosen_checkpoint_as_json(finished_run, capsys):
+    run = finished_run("ppo")
+    assert main(["eval", str(run), "--checkpoint", "0", "--num-envs", "2", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["iteration"] == 0 and report["env_steps"] == 0
+    assert report["env"] == "quadruped_flat" and report["num_envs"] == 2 and report["seed"] == 1
+    assert 0.0 <= report["survival_rate"] <= 1.0 and report["target_velocity"] == 0.6
+    assert main(["eval", str(run), "--checkpoint", "7", "--num-envs", "2"]) == 2
+    assert "iter_000007.pt: no such checkpoint" in capsys.readouterr().err
+    assert main(["eval", str(run.parent / "missing")]) == 2
+    assert "not a mademos run directory" in capsys.readouterr().err
+
+
+def test_eval_on_a_terrain_row_starts_every_robot_there(tmp_path, capsys, monkeypatch):
+    cfg = train_config.resolve(
+        "ppo",
+        "quadruped_terrain",
+        flags={"runner.num_envs": 4, "runner.total_steps": 96, "runner.progress": False},
+        assignments=FLOAT32,
+    )
+    trainer = Trainer(cfg, tmp_path / "run")
+    trainer.train()
+    trainer.close()
+    levels = []
+    reset = LocomotionEnv.reset
+
+    def recording_reset(env, seed=None, options=None):
+        result = reset(env, seed=seed, options=options)
+        levels.append(env.curriculum.levels.copy())
+        return result
+
+    monkeypatch.setattr(LocomotionEnv, "reset", recording_reset)
+    args = ["eval", str(tmp_path / "run"), "--num-envs", "3", "--json", "--terrain-level"]
+    assert main([*args, "4"]) == 0
+    assert json.loads(capsys.readouterr().out)["terrain_level"] == 4
+    np.testing.assert_array_equal(levels[-1], 4)
+    assert main([*args, "99"]) == 2
+    assert "terrain_level must be in 0..9, got 99" in capsys.readouterr().err
 
 
 def test_a_write_killed_midway_leaves_the_last_checkpoint_usable(tmp_path, monkeypatch):
@@ -447,6 +515,28 @@ def test_bfloat16_networks_train_with_float32_losses(algo, tmp_path):
     assert any(
         not torch.equal(a, b) for a, b in zip(before, trainer.policy.parameters(), strict=True)
     )
+
+
+@pytest.mark.parametrize("algo", ["ppo", "demos", "mappo"])
+def test_bfloat16_losses_and_gradients_are_close_to_float32(algo, tmp_path):
+    trainer = Trainer(config(algo, iterations=1), tmp_path / "run")
+    trainer.collector.collect()
+    trainer.close()
+    batch = next(trainer.storage.minibatches(4, 1, torch.Generator().manual_seed(0)))
+    results = {}
+    for bfloat16 in (False, True):
+        trainer.policy.zero_grad(set_to_none=True)
+        with network_precision(trainer.device, bfloat16):
+            terms = trainer.ppo.losses(batch)
+        trainer.ppo.total_loss(terms).backward()
+        grads = torch.cat([p.grad.flatten() for p in trainer.policy.parameters()])
+        results[bfloat16] = ({k: float(v) for k, v in terms.items()}, grads)
+    (exact, exact_grads), (low, low_grads) = results[False], results[True]
+    for name, value in exact.items():
+        assert low[name] == pytest.approx(value, rel=0.05, abs=2e-3), name
+    cosine = torch.nn.functional.cosine_similarity(exact_grads, low_grads, dim=0)
+    assert cosine > 0.99
+    assert float(low_grads.norm() / exact_grads.norm()) == pytest.approx(1.0, rel=0.05)
 
 
 @pytest.mark.parametrize(("iterations", "compiled"), [(3, False), (COMPILE_MIN_ITERATIONS, True)])
