@@ -32,6 +32,7 @@ GROUND = "ground"
 HOME = "home"
 STUCK_PREFIX = "stuck_"  # joint equalities that hold a motor still (motor_stuck malfunction)
 MIMIC_PREFIX = "mimic_"  # joint equalities that make a mimic joint follow its leader
+TORQUE_PREFIX = "torque_"  # actuator-force sensors, one per motor
 # Contact bits: robot geoms touch the ground always, each other only with self-collision on.
 GROUND_BITS = (1, 0)  # (contype, conaffinity)
 ROBOT_BITS = (0, 1)
@@ -284,10 +285,12 @@ def _add_actuator(
 
 
 def _add_sensors(spec: mujoco.MjSpec, robot: Robot) -> None:
-    """Base IMU (orientation, gyro, local linear velocity) and ground contacts.
+    """Base IMU (orientation, gyro, local linear velocity), actuator forces and ground contacts.
 
-    `contact_<link>` counts contacts between that link's geoms and the ground: one per foot,
-    and one per other link that has collision geometry (for body-contact terminations).
+    `torque_<motor>` is the force its actuator applied in the last physics step (after the
+    forcerange clip). `contact_<link>` counts contacts between that link's geoms and the
+    ground: one per foot, and one per other link that has collision geometry (for body-contact
+    terminations).
     """
     site = mujoco.mjtObj.mjOBJ_SITE
     spec.add_sensor(
@@ -302,6 +305,13 @@ def _add_sensors(spec: mujoco.MjSpec, robot: Robot) -> None:
     spec.add_sensor(
         name="base_linvel", type=mujoco.mjtSensor.mjSENS_VELOCIMETER, objtype=site, objname="imu"
     )
+    for motor in robot.motors:
+        spec.add_sensor(
+            name=f"{TORQUE_PREFIX}{motor}",
+            type=mujoco.mjtSensor.mjSENS_ACTUATORFRC,
+            objtype=mujoco.mjtObj.mjOBJ_ACTUATOR,
+            objname=motor,
+        )
     for link in robot.urdf.robot.links:
         if link.collisions:
             spec.add_sensor(

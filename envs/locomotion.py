@@ -9,12 +9,13 @@ are numpy, vectorized over robots; physics runs in C threads (`BatchedSim`).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
 
-from mademos.envs.builder import STUCK_PREFIX, add_plane, build_model
+from mademos.envs.builder import STUCK_PREFIX, TORQUE_PREFIX, add_plane, build_model
 from mademos.envs.config import EnvConfig
 from mademos.envs.curriculum import Curriculum
 from mademos.envs.gait import ReferenceGait
@@ -108,12 +109,14 @@ class LocomotionEnv:
         self.default_pose = robot.default_pose.copy()
         self.lower = np.array([robot.joints[m].lower for m in robot.motors])
         self.upper = np.array([robot.joints[m].upper for m in robot.motors])
-        self.effort = np.array([robot.joints[m].effort for m in robot.motors])
-        self.kp, self.kd = self.config.sim.kp, self.config.sim.kd
         self.qpos_ids = np.array([model.jnt_qposadr[model.joint(m).id] for m in robot.motors])
         self.qvel_ids = np.array([model.jnt_dofadr[model.joint(m).id] for m in robot.motors])
         self.home_height = float(model.key_qpos[0, 2])
         names = [model.sensor(i).name for i in range(model.nsensor)]
+        self.torque_sensors = np.array(
+            [model.sensor_adr[names.index(f"{TORQUE_PREFIX}{m}")] for m in robot.motors],
+            dtype=np.int64,
+        )
 
         def sensor_index(link: str) -> int:
             return int(model.sensor_adr[names.index(f"contact_{link}")])
@@ -185,7 +188,7 @@ class LocomotionEnv:
         self.episode_step += 1
         self._maybe_push()
         self._maybe_resample_commands()
-        quantities = self._quantities(targets)
+        quantities = self._quantities()
         reward, terms = self.rewards.compute(quantities)
         fell = self._fallen(quantities)
         terminated = fell & ~diverged
@@ -310,12 +313,9 @@ class LocomotionEnv:
             self.sim.view("qvel", ids)[:, self.qvel_ids],
         )
 
-    def _quantities(self, targets: np.ndarray) -> StepQuantities:
+    def _quantities(self) -> StepQuantities:
         _, rotation, lin_vel, ang_vel = self._base()
         q, qd = self._joints()
-        torques = np.minimum(
-            np.maximum(self.kp * (targets - q) - self.kd * qd, -self.effort), self.effort
-        )
         sensors = self.sim.sensordata
         phase = self.gait.clock(self.episode_step * self.dt)
         return StepQuantities(
@@ -324,7 +324,7 @@ class LocomotionEnv:
             gravity=-rotation[:, 2, :],
             q=q,
             qd=qd,
-            torques=torques,
+            torques=sensors[:, self.torque_sensors],  # applied in the last physics step
             actions=self.actions,
             last_actions=self.last_actions,
             contacts=sensors[:, self.foot_sensors] > 0,
@@ -430,6 +430,12 @@ class LocomotionEnv:
                 f"saved env state is for {state['sim_state'].shape[0]} robots with state size "
                 f"{state['sim_state'].shape[1]}, this env has {self.sim.state.shape}"
             )
+        if state["sensordata"].shape != self.sim.sensordata.shape:
+            # the model's sensors changed (e.g. a state saved before torque sensors existed)
+            raise ValueError(
+                f"saved env state has {state['sensordata'].shape[1]} sensor values per robot, "
+                f"this env's model has {self.sim.sensordata.shape[1]}"
+            )
         self.sim.state[:] = state["sim_state"]
         self.sim.sensordata[:] = state["sensordata"]
         for variant, friction, mass in zip(
@@ -463,6 +469,12 @@ class LocomotionEnv:
     # -- checks and malfunctions -------------------------------------------------------------
 
     def _checked_actions(self, actions: np.ndarray) -> np.ndarray:
+        if isinstance(actions, Mapping):
+            raise TypeError(
+                "the batched env takes robot actions as one array of shape "
+                f"{self.action_space.shape} (robots, motors), got a dict; agents' actions go "
+                "to BatchedMultiAgentEnv"
+            )
         actions = np.asarray(actions, dtype=np.float64)
         expected = (self.num_envs, self.robot.num_motors)
         if actions.shape != expected:

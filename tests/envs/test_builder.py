@@ -87,11 +87,12 @@ def test_contacts_are_robot_ground_only_by_default():
     assert data.ncon > 0
 
 
-def test_sensors_for_base_and_ground_contacts():
+def test_sensors_for_base_torques_and_ground_contacts():
     robot = Robot.bundled("quadruped")
     model = build_model(robot)
     names = [model.sensor(i).name for i in range(model.nsensor)]
     assert names[:3] == ["base_quat", "base_gyro", "base_linvel"]
+    assert names[3 : 3 + robot.num_motors] == [f"torque_{m}" for m in robot.motors]
     for foot in robot.feet:
         assert f"contact_{foot}" in names
     data = mujoco.MjData(model)
@@ -101,6 +102,12 @@ def test_sensors_for_base_and_ground_contacts():
     feet = [data.sensor(f"contact_{foot}").data[0] for foot in robot.feet]
     assert all(count > 0 for count in feet)
     assert data.sensor("contact_trunk").data[0] == 0
+    # the torque sensors read the force each actuator applied, clipped to its effort
+    data.ctrl[:] = model.actuator_ctrlrange[:, 1]  # far from the pose: some motors saturate
+    mujoco.mj_step(model, data)
+    torques = np.array([data.sensor(f"torque_{m}").data[0] for m in robot.motors])
+    np.testing.assert_array_equal(torques, data.actuator_force)
+    assert np.abs(torques).max() == robot.joints[robot.motors[0]].effort
 
 
 def test_third_party_urdf_with_package_meshes(tmp_path):

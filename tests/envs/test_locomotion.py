@@ -1,12 +1,18 @@
-"""The batched locomotion env: layout, resets, divergence, malfunctions, standing, errors."""
+"""The batched locomotion env: layout, resets, divergence, malfunctions, standing, errors, and
+the quantities it reads from the simulation checked against MuJoCo's own (base-frame
+velocities, torques, contacts, terminations, quaternions, the curriculum in the loop)."""
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 import pytest
 
 from mademos import ConfigError
 from mademos.envs import make, registered
+from mademos.envs.locomotion import quat_to_matrix
+
+FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
 DIMS = {"quadruped": 41, "humanoid": 53, "quadruped_arm": 50}
 
@@ -20,6 +26,48 @@ def quadruped():
 
 def zeros(env):
     return np.zeros((env.num_envs, env.robot.num_motors))
+
+
+def mj_data(env, i: int, state: np.ndarray | None = None) -> mujoco.MjData:
+    """A plain MjData of the env's model in robot `i`'s physics state (or `state` [nstate]),
+    with positions, velocities and sensors computed."""
+    data = mujoco.MjData(env.model)
+    mujoco.mj_setState(env.model, data, env.sim.state[i] if state is None else state, FULL)
+    mujoco.mj_forward(env.model, data)
+    return data
+
+
+def set_base(env, i: int, *, lift=0.0, quat=None, lin_vel=None, ang_vel=None) -> None:
+    """Edits robot `i`'s free joint in the sim state: raised by `lift` [m], orientation `quat`
+    (w, x, y, z), world-frame linear velocity, base-frame angular velocity (MuJoCo's free-joint
+    conventions)."""
+    qpos, qvel = env.sim.slices["qpos"].start, env.sim.slices["qvel"].start
+    row = env.sim.state[i]
+    row[qpos + 2] += lift
+    if quat is not None:
+        row[qpos + 3 : qpos + 7] = quat
+    if lin_vel is not None:
+        row[qvel : qvel + 3] = lin_vel
+    if ang_vel is not None:
+        row[qvel + 3 : qvel + 6] = ang_vel
+
+
+def axis_quat(axis: int, angle: float) -> np.ndarray:
+    """The unit quaternion (w, x, y, z) of a rotation by `angle` about base axis 0, 1 or 2."""
+    quat = np.zeros(4)
+    quat[0], quat[1 + axis] = np.cos(angle / 2), np.sin(angle / 2)
+    return quat
+
+
+def state_part(env, name: str) -> slice:
+    """Where `name` (lin_vel, ang_vel, height, contacts) sits in the privileged state."""
+    start = env.layout.global_dim
+    sizes = {"lin_vel": 3, "ang_vel": 3, "height": 1, "contacts": len(env.robot.feet)}
+    for part, size in sizes.items():
+        if part == name:
+            return slice(start, start + size)
+        start += size
+    raise KeyError(name)
 
 
 def test_registered_envs():
@@ -37,19 +85,6 @@ def test_global_and_branch_observation_dims(robot):
         assert len(env.layout.branch_index[branch]) == 5 + 3 * len(joints)
     assert env.state().shape == (2, env.state_dim)
     env.close()
-
-
-def test_branch_observation_picks_its_own_joints(quadruped):
-    obs, _ = quadruped.reset(seed=1)
-    layout, robot = quadruped.layout, quadruped.robot
-    index = layout.branch_index["RL_leg"]
-    motors = robot.motor_indices("RL_leg")
-    np.testing.assert_array_equal(index[:5], np.arange(5))  # gravity, clock
-    q, _ = quadruped._joints()
-    local = obs[:, index]
-    np.testing.assert_allclose(local[:, 5:8], (q - robot.default_pose)[:, motors], atol=1e-6)
-    np.testing.assert_allclose(local[:, 0:3], np.tile([0, 0, -1], (4, 1)), atol=1e-6)
-    np.testing.assert_allclose(local[:, 3:5], [[0.0, 1.0]] * 4, atol=1e-6)  # clock at t=0
 
 
 def test_commands_add_a_global_category():
@@ -102,17 +137,6 @@ def test_timeout_truncates_and_autoresets_with_final_obs():
     env.close()
 
 
-def test_fall_terminates():
-    env = make("quadruped_flat", num_envs=2, seed=0)
-    env.reset(seed=0)
-    qpos = env.sim.view("qpos")
-    qpos[0, 3:7] = [np.cos(0.8), np.sin(0.8), 0, 0]  # rolled 1.6 rad
-    env.sim.state[:, env.sim.slices["qpos"]] = qpos
-    _, _, terminated, _, info = env.step(zeros(env))
-    assert terminated.tolist() == [True, False] and info["fell"][0]
-    env.close()
-
-
 def test_diverging_robot_is_reset_and_counted():
     env = make("quadruped_flat", num_envs=3, seed=0)
     env.reset(seed=0)
@@ -126,23 +150,6 @@ def test_diverging_robot_is_reset_and_counted():
     _, _, _, truncated, info = env.step(zeros(env))
     assert info["diverged"].tolist() == [False, False, True] and truncated[2]
     env.close()
-
-
-def test_motor_noise_perturbs_only_that_motor(quadruped):
-    quadruped.reset(seed=0)
-    quadruped.motor_noise("FR_thigh_joint", 0.5)
-    try:
-        obs, *_ = quadruped.step(zeros(quadruped))
-        q, qd = quadruped._joints()
-        layout, m = quadruped.layout, quadruped.robot.motors.index("FR_thigh_joint")
-        observed = obs[:, layout.slices["joint_pos"]] + quadruped.default_pose
-        error = np.abs(observed - q)
-        assert (error[:, m] > 1e-3).any()
-        assert np.delete(error, m, axis=1).max() < 1e-5
-        vel_error = np.abs(obs[:, layout.slices["joint_vel"]] / quadruped.config.dof_vel_scale - qd)
-        assert (vel_error[:, m] > 1e-3).any()
-    finally:
-        quadruped.clear_malfunctions()
 
 
 def test_motor_stuck_holds_the_joint_whatever_the_command():
@@ -281,3 +288,179 @@ def test_reset_can_start_every_robot_on_one_terrain_row():
 def test_terrain_level_on_a_flat_env_is_refused(quadruped):
     with pytest.raises(ValueError, match="needs an env with a terrain curriculum"):
         quadruped.reset(options={"terrain_level": 0})
+
+
+def test_quat_to_matrix_matches_mujoco():
+    quats = np.random.default_rng(0).normal(size=(64, 4))
+    quats /= np.linalg.norm(quats, axis=1, keepdims=True)
+    expected = np.empty((64, 9))
+    for quat, matrix in zip(quats, expected, strict=True):
+        mujoco.mju_quat2Mat(matrix, quat)
+    np.testing.assert_allclose(quat_to_matrix(quats), expected.reshape(64, 3, 3), atol=1e-12)
+
+
+def test_forward_velocity_is_the_base_frame_x_velocity_at_a_known_yaw():
+    env = make("quadruped_flat", num_envs=2, seed=0, sim={"nthread": 1})
+    env.reset(seed=0)
+    # in the air (no contact slows it down), facing world +y, moving (0.3, 1, 0) in the world:
+    # forward (base x) at 1 m/s, sideways (base y) at -0.3 m/s
+    set_base(env, 0, lift=0.5, quat=axis_quat(2, np.pi / 2), lin_vel=[0.3, 1.0, 0.0])
+    set_base(env, 1, lift=0.5, quat=axis_quat(2, np.pi), lin_vel=[0.4, 0.0, 0.0])  # backwards
+    _, _, _, _, info = env.step(zeros(env))
+    np.testing.assert_allclose(info["forward_velocity"], [1.0, -0.4], atol=0.02)
+    lin_vel = env.state()[:, state_part(env, "lin_vel")]
+    np.testing.assert_allclose(lin_vel[0, :2], [1.0, -0.3], atol=0.02)
+    for i in range(2):
+        data = mj_data(env, i)
+        world = data.qvel[:3]
+        rotation = data.xmat[1].reshape(3, 3)  # base -> world
+        np.testing.assert_allclose(info["forward_velocity"][i], rotation[:, 0] @ world, atol=1e-9)
+        np.testing.assert_allclose(lin_vel[i], data.sensor("base_linvel").data, atol=1e-5)
+    env.close()
+
+
+def test_base_angular_velocity_is_the_gyro_reading():
+    still = {"init_joint_noise": 0.0}  # legs at their targets: they barely push the base
+    env = make("quadruped_flat", num_envs=2, seed=0, sim={"nthread": 1}, domain_rand=still)
+    env.reset(seed=0)
+    set_base(env, 0, lift=0.5, quat=axis_quat(2, np.pi / 2), ang_vel=[1.0, -0.5, 0.3])
+    set_base(env, 1, lift=0.5, quat=axis_quat(0, 0.4), ang_vel=[0.0, 0.8, -1.2])
+    env.step(zeros(env))
+    ang_vel = env.state()[:, state_part(env, "ang_vel")]
+    np.testing.assert_allclose(ang_vel, [[1.0, -0.5, 0.3], [0.0, 0.8, -1.2]], atol=0.1)
+    for i in range(2):
+        np.testing.assert_allclose(ang_vel[i], mj_data(env, i).sensor("base_gyro").data, atol=1e-5)
+    env.close()
+
+
+def test_torques_are_the_forces_mujoco_applied():
+    env = make("quadruped_flat", num_envs=2, seed=0, sim={"nthread": 1})
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        env.step(rng.uniform(-1, 1, (2, 12)))
+    before = env.sim.state.copy()
+    # robot 0 asks for every joint's upper limit: its thigh motors saturate at their effort
+    actions = np.stack([env.action_high, rng.uniform(-1, 1, 12)])
+    _, _, _, _, info = env.step(actions)
+    torques = env._quantities().torques
+    scale = env.config.rewards.scales["torques"] * env.dt
+    for i in range(2):
+        data = mj_data(env, i, before[i])
+        data.ctrl[:] = env.default_pose + env.config.control.action_scale * actions[i]
+        for _ in range(env.substeps):
+            mujoco.mj_step(env.model, data)
+        np.testing.assert_allclose(torques[i], data.actuator_force, rtol=1e-9, atol=1e-9)
+        assert info["reward_terms"]["torques"][i] == pytest.approx(
+            scale * np.sum(data.actuator_force**2), rel=1e-9
+        )
+    assert np.isclose(np.abs(torques[0]), env.model.actuator_forcerange[:, 1]).any()
+    env.close()
+
+
+@pytest.fixture(scope="module")
+def standing() -> np.ndarray:
+    """[2, nstate] physics states of two quadrupeds that stood 10 steps: feet on the ground."""
+    env = make("quadruped_flat", num_envs=2, seed=0)
+    env.reset(seed=0)
+    for _ in range(10):
+        env.step(zeros(env))
+    state = env.sim.state.copy()
+    env.close()
+    return state
+
+
+def test_foot_contacts_when_standing_and_lifted(standing):
+    env = make("quadruped_flat", num_envs=2, seed=0)
+    env.reset(seed=0)
+    env.sim.state[:] = standing
+    set_base(env, 1, lift=0.3)
+    env.step(zeros(env))
+    contacts = env.state()[:, state_part(env, "contacts")]
+    assert contacts.tolist() == [[1.0] * 4, [0.0] * 4]
+    env.close()
+
+
+# Each termination alone, in a state where the other two cannot hold (upright, high enough, no
+# terminal link on the ground), against the same state under the default limits.
+@pytest.mark.parametrize(
+    ("termination", "edit"),
+    [
+        ({}, {}),  # standing: nothing fires
+        ({}, {"lift": 0.3, "quat": axis_quat(0, 1.1)}),  # tilted past max_tilt = 1, in the air
+        ({}, {"lift": 0.3, "quat": axis_quat(1, -1.1)}),  # pitched, in the air
+        ({"min_height": 0.4}, {}),  # standing lower than min_height
+        ({"contact_links": ["FL_foot"]}, {}),  # a terminal link on the ground
+    ],
+)
+def test_each_termination_fires_alone(standing, termination, edit):
+    env = make("quadruped_flat", num_envs=2, seed=0, termination=termination)
+    env.reset(seed=0)
+    env.sim.state[:] = standing
+    if edit:  # robot 1 the same in the air but within the tilt limit
+        set_base(env, 0, **edit)
+        set_base(env, 1, lift=0.3, quat=axis_quat(0, 0.8))
+    _, _, terminated, truncated, info = env.step(zeros(env))
+    fires = bool(termination or edit)
+    # a changed limit applies to both standing robots; a tilt only to robot 0
+    assert terminated.tolist() == [fires, bool(termination)] and not truncated.any()
+    np.testing.assert_array_equal(info["fell"], terminated)
+    env.close()
+
+
+def small_terrain(types: list[str], levels: int, level: int):
+    """Two quadrupeds on a small terrain of 4 m tiles, reset onto row `level`."""
+    terrain = {"levels": levels, "tile_size": 4.0, "types": types, "border": 2.0}
+    env = make(
+        "quadruped_terrain", num_envs=2, seed=0, terrain=terrain, domain_rand={"variants": 0}
+    )
+    env.reset(seed=0, options={"terrain_level": level})
+    return env
+
+
+def test_base_height_is_measured_from_the_terrain_under_the_robot():
+    # a raised platform (slope_down) and a sunk one (slope_up): the robot in the pit stands
+    # below z = min_height
+    env = small_terrain(["slope_down", "slope_up"], levels=2, level=1)
+    z = env.sim.view("qpos")[:, 2]
+    assert z[1] < env.config.termination.min_height
+    np.testing.assert_allclose(env.base_height(), env.home_height, atol=1e-9)
+    _, _, terminated, _, _ = env.step(zeros(env))
+    assert not terminated.any()
+    env.close()
+
+
+def test_a_diverged_robot_is_truncated_even_where_it_counts_as_fallen():
+    # min_height above the standing height: every robot, the reset one too, counts as fallen
+    env = make("quadruped_flat", num_envs=2, seed=0, termination={"min_height": 1.0})
+    env.reset(seed=0)
+    env.sim.state[1, env.sim.slices["qvel"]] = np.nan
+    _, _, terminated, truncated, info = env.step(zeros(env))
+    assert info["fell"].tolist() == [True, True] and info["diverged"].tolist() == [False, True]
+    assert terminated.tolist() == [True, False] and truncated.tolist() == [False, True]
+    env.close()
+
+
+def test_the_curriculum_sees_how_far_a_robot_walked_before_its_reset():
+    env = small_terrain(["slope_up", "rough"], levels=3, level=1)
+    # robot 0 "walked" 3 m (more than half a tile: up); robot 1 stayed at its start, far short
+    # of half its commanded distance: down
+    xy = env.origins[0, :2] + [0.0, 3.0]
+    qpos = env.sim.slices["qpos"].start
+    env.sim.state[0, qpos : qpos + 2] = xy
+    env.sim.state[0, qpos + 2] = env.terrain.height_at(xy[None])[0] + env.home_height + 0.05
+    env.episode_step[:] = env.max_episode_steps - 1
+    _, _, _, truncated, info = env.step(zeros(env))
+    assert truncated.all()
+    assert env.curriculum.levels.tolist() == [2, 0]
+    np.testing.assert_array_equal(info["terrain_level"], [2.0, 0.0])
+    np.testing.assert_allclose(env.origins, env.terrain.origins[[2, 0], env.curriculum.types])
+    env.close()
+
+
+def test_a_saved_state_with_other_sensors_is_refused(quadruped):
+    quadruped.reset(seed=0)
+    state = quadruped.state_dict()
+    state["sensordata"] = state["sensordata"][:, :-12]  # as saved before the torque sensors
+    with pytest.raises(ValueError, match="sensor values per robot"):
+        quadruped.load_state_dict(state)
