@@ -1,4 +1,5 @@
-"""PettingZoo's own checks on every registered env, in both action modes."""
+"""PettingZoo's own checks on every registered env, in both action modes, and what the env
+reports when an episode ends."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ import pytest
 from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test, render_test
 from pettingzoo.utils.conversions import parallel_to_aec
 
-from mademos.envs import parallel_env, registered
+from mademos.envs import make, parallel_env, registered
 
 CASES = [(name, mode) for name in registered() for mode in ("global", "local")]
 pytestmark = pytest.mark.filterwarnings("ignore:.*(infinity|recommend agents).*:UserWarning")
@@ -69,6 +70,31 @@ def test_agents_leave_when_the_episode_ends():
     env.reset()
     assert env.agents == env.possible_agents
     env.close()
+
+
+@pytest.mark.parametrize("mode", ["global", "local"])
+def test_the_last_observation_of_an_episode_is_its_true_final_one(mode):
+    # a twin batched env with a long episode, stepped in lockstep, never resets: its
+    # observation at the terminal step is the episode's true last one
+    env = parallel_env("quadruped_flat", action_mode=mode, seed=0, episode_length_s=0.06)
+    twin = make("quadruped_flat", num_envs=1, seed=0, sim={"nthread": 1})
+    env.reset(seed=0)
+    twin.reset(seed=0)
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        actions = {a: rng.uniform(-0.5, 0.5, env.action_space(a).shape) for a in env.agents}
+        obs, _, _, truncations, _ = env.step(actions)
+        batched = {a: action[None] for a, action in actions.items()}
+        expected, *_ = twin.step(env.batched.actions.combine(batched, 1))
+        for agent, index in env.batched.observation_index.items():
+            np.testing.assert_array_equal(obs[agent], expected[0, index])
+    assert all(truncations.values())
+    # ... and not the observation of the next episode, which the batched env already holds
+    after_reset = env.batched.split(env.batched.env.obs)
+    for agent in env.possible_agents:
+        assert not np.allclose(obs[agent], after_reset[agent][0])
+    env.close()
+    twin.close()
 
 
 def test_rendered_frames_show_the_robot_and_follow_its_motion():
