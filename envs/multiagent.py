@@ -72,6 +72,12 @@ class BranchActions:
 
     def combine(self, actions: Mapping[str, np.ndarray], batch: int) -> np.ndarray:
         """Robot actions [N, n] from {agent: [N, m_i]}: summed (global) or scattered (local)."""
+        if not isinstance(actions, Mapping):
+            raise TypeError(
+                f"the multi-agent env takes a dict of actions, one [N, m_i] array per agent "
+                f"{self.agents}, got {type(actions).__name__}; robot actions [N, n] go to the "
+                "batched env below it"
+            )
         if actions.keys() != self._agent_set:
             missing = [a for a in self.agents if a not in actions]
             unknown = [a for a in actions if a not in self._agent_set]

@@ -7,6 +7,7 @@ robot's episode ends; call `reset` to start the next one.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import mujoco
@@ -60,6 +61,11 @@ class MademosParallelEnv(ParallelEnv):
     def step(self, actions: dict[str, np.ndarray]):
         if not self.agents:
             raise RuntimeError("the episode has ended: call reset() before step()")
+        if not isinstance(actions, Mapping):
+            raise TypeError(
+                f"step takes a dict of actions, one per agent {self.agents}, got "
+                f"{type(actions).__name__}"
+            )
         batched = {a: np.asarray(action, dtype=np.float64)[None] for a, action in actions.items()}
         obs, rewards, terminations, truncations, infos = self.batched.step(batched)
         info = infos[self.agents[0]]

@@ -9,8 +9,8 @@ choose_mujoco_gl()
 
 
 def load_run(run_dir, checkpoint="last"):
-    """Loads a training run: its config, `make_env(num_envs, **overrides)` and a deterministic
-    `policy(obs_dict) -> actions [N, motors]`. See `mademos.run.load_run`."""
+    """Loads a training run: its config, `make_env(num_envs, view=...)`, `parallel_env()` and a
+    deterministic `policy(obs)` that answers each env in its own form. See `mademos.run`."""
     from mademos.run import load_run as load  # imports torch: only when a run is loaded
 
     return load(run_dir, checkpoint)

@@ -1,24 +1,37 @@
-"""Using a finished (or running) run: `load_run`, evaluation, and per-agent policy export."""
+"""Using a finished (or running) run: `load_run`, evaluation, and per-agent policy export.
+
+A loaded run's envs and its policy compose: `run.policy` takes the observations of whichever
+env `run.make_env` or `run.parallel_env` gives and returns the actions that env takes.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import torch
 
 from mademos import checkpoint as checkpoints
+from mademos.algos.acceleration import torch_threads
 from mademos.algos.actors import CentralizedActor
 from mademos.algos.ppo import ActorCritic
 from mademos.config import build
+from mademos.envs.locomotion import LocomotionEnv
 from mademos.envs.multiagent import BatchedMultiAgentEnv, merge_observations
+from mademos.envs.pettingzoo_env import MademosParallelEnv, parallel_env
 from mademos.errors import MademosError
-from mademos.policies import make_policy
+from mademos.policies import ACTION_MODES, make_policy
 from mademos.train_config import TrainConfig
 from mademos.trainer import make_env
+
+View = Literal["agents", "robots"]
+# one step of a few robots is too small to share between threads, and a second thread waiting
+# for a busy core makes every step wait on a loaded machine
+POLICY_THREADS = 1
+Observations = Mapping[str, np.ndarray] | np.ndarray
 
 
 @dataclass
@@ -27,18 +40,79 @@ class LoadedRun:
 
     Attributes:
         config: the run's resolved TrainConfig.
-        make_env: make_env(num_envs, **env overrides) -> the run's BatchedMultiAgentEnv.
-        policy: policy(obs_dict) -> actions [N, motors], deterministic (the action mean, with
-            DEMOS masks applied).
         actor_critic: the networks and normalizers.
         checkpoint: the checkpoint's iteration and env steps.
+        observation_index: agent -> indices of its local observation in the global one.
     """
 
     config: TrainConfig
-    make_env: Callable[..., BatchedMultiAgentEnv]
-    policy: Callable[[Mapping[str, np.ndarray]], np.ndarray]
     actor_critic: ActorCritic
     checkpoint: dict[str, int]
+    observation_index: dict[str, np.ndarray]
+
+    def make_env(
+        self, num_envs: int = 1, view: View = "agents", **overrides: Any
+    ) -> BatchedMultiAgentEnv | LocomotionEnv:
+        """The run's env with `num_envs` robots (and env config `overrides`): `agents`, the
+        multi-agent env it trained on ({agent: [N, d_i]} in, {agent: [N, m_i]} out, in the
+        run's action mode), or `robots`, the batched env below it ([N, D] in, [N, n] out)."""
+        if view not in ("agents", "robots"):
+            raise ValueError(f"view must be 'agents' or 'robots', got {view!r}")
+        env = make_env(self.config, num_envs, **overrides)
+        return env if view == "agents" else env.env
+
+    def parallel_env(self, render_mode: str | None = None, **overrides: Any) -> MademosParallelEnv:
+        """One robot of the run's env as a PettingZoo ParallelEnv, in the run's action mode."""
+        overrides = {**self.config.env_config, **overrides}
+        mode = ACTION_MODES[self.config.algo]
+        return parallel_env(self.config.env, mode, render_mode, **overrides)
+
+    def policy(self, obs: Observations) -> Observations:
+        """The deterministic policy (action means, DEMOS masks applied), in the form of the
+        env the observations came from:
+
+        - {agent: [N, d_i]} (`make_env(view="agents")`) -> {agent: [N, m_i]};
+        - {agent: [d_i]} (`parallel_env()`, one robot) -> {agent: [m_i]};
+        - [N, D] global observations (`make_env(view="robots")`) -> robot actions [N, n].
+        """
+        if isinstance(obs, Mapping):
+            single = _single_robot(obs)
+            batched = {a: np.asarray(o)[None] if single else np.asarray(o) for a, o in obs.items()}
+            merged = merge_observations(
+                self._checked(batched), self.observation_index, self._obs_dim
+            )
+            with torch.no_grad(), torch_threads(POLICY_THREADS):
+                means = self.actor_critic.actor.agent_means(self._normalized(merged))
+            return {a: m[0].numpy() if single else m.numpy() for a, m in _float64(means).items()}
+        merged = np.asarray(obs, dtype=np.float32)
+        if merged.ndim != 2 or merged.shape[1] != self._obs_dim:
+            raise ValueError(
+                f"policy takes a dict of agent observations or global observations of shape "
+                f"[N, {self._obs_dim}], got an array of shape {merged.shape}"
+            )
+        with torch.no_grad(), torch_threads(POLICY_THREADS):
+            return self.actor_critic.actor(self._normalized(merged)).numpy().astype(np.float64)
+
+    @property
+    def _obs_dim(self) -> int:
+        return self.actor_critic.obs_normalizer.mean.shape[0]
+
+    def _normalized(self, merged: np.ndarray) -> torch.Tensor:
+        return self.actor_critic.obs_normalizer(torch.as_tensor(merged, dtype=torch.float32))
+
+    def _checked(self, obs: Mapping[str, np.ndarray]) -> Mapping[str, np.ndarray]:
+        if obs.keys() != self.observation_index.keys():
+            raise ValueError(
+                f"policy needs one observation per agent {list(self.observation_index)}, got "
+                f"{list(obs)}"
+            )
+        for agent, index in self.observation_index.items():
+            if obs[agent].ndim != 2 or obs[agent].shape[1] != len(index):
+                raise ValueError(
+                    f"agent '{agent}' observes {len(index)} values, got an observation of "
+                    f"shape {obs[agent].shape}"
+                )
+        return obs
 
     def agent_policy(self) -> Callable[[str, np.ndarray], np.ndarray]:
         """The branch policies as `policy(agent, obs) -> action` for one robot (numpy in, numpy
@@ -48,12 +122,10 @@ class LoadedRun:
         if isinstance(actor, CentralizedActor):
             raise MademosError(
                 "a centralized ppo actor needs every agent's observation; "
-                "it has no per-agent policy to export"
+                "it has no per-agent policy to export (run.policy takes them all)"
             )
-        env = self.make_env(1)
         normalizer = self.actor_critic.obs_normalizer
-        index = {a: torch.as_tensor(i) for a, i in env.observation_index.items()}
-        env.close()
+        index = {a: torch.as_tensor(i) for a, i in self.observation_index.items()}
 
         def policy(agent: str, obs: np.ndarray) -> np.ndarray:
             if agent not in index:
@@ -64,11 +136,20 @@ class LoadedRun:
                 raise ValueError(f"agent '{agent}' observes {len(i)} values, got {local.shape[1]}")
             full = torch.zeros(1, normalizer.mean.shape[0])
             full[:, i] = local
-            with torch.no_grad():
+            with torch.no_grad(), torch_threads(POLICY_THREADS):
                 means = actor.agent_means(normalizer(full))  # only agent's own inputs matter
             return means[agent][0].numpy().astype(np.float64)
 
         return policy
+
+
+def _single_robot(obs: Mapping[str, np.ndarray]) -> bool:
+    """Whether a dict of agent observations is one robot's ({agent: [d_i]})."""
+    return all(np.ndim(o) == 1 for o in obs.values())
+
+
+def _float64(means: Mapping[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    return {agent: mean.double() for agent, mean in means.items()}
 
 
 def checkpoint_path(run_dir: Path, name: str) -> Path:
@@ -94,27 +175,15 @@ def load_run(run_dir: str | Path, checkpoint: str = "last") -> LoadedRun:
     with checkpoints.reading(path):
         config = build(TrainConfig, payload["config"], where=f"{path} config")
 
-    def env_factory(num_envs: int = 1, **overrides: Any) -> BatchedMultiAgentEnv:
-        return make_env(config, num_envs, **overrides)
-
-    probe = env_factory(1)
+    probe = make_env(config, 1)
     actor_critic = make_policy(config, probe)
     observation_index = dict(probe.observation_index)
     probe.close()
     with checkpoints.reading(path):
         actor_critic.load_state_dict(payload["policy"])
     actor_critic.eval()
-    obs_dim = actor_critic.obs_normalizer.mean.shape[0]
-
-    def policy(observations: Mapping[str, np.ndarray]) -> np.ndarray:
-        merged = merge_observations(observations, observation_index, obs_dim)
-        with torch.no_grad():
-            obs = torch.as_tensor(merged, dtype=torch.float32)
-            mean = actor_critic.actor(actor_critic.obs_normalizer(obs))
-        return mean.numpy().astype(np.float64)
-
     info = {"iteration": int(payload["iteration"]), "env_steps": int(payload["env_steps"])}
-    return LoadedRun(config, env_factory, policy, actor_critic, info)
+    return LoadedRun(config, actor_critic, info, observation_index)
 
 
 def evaluate(
@@ -131,8 +200,7 @@ def evaluate(
     Returns the mean forward velocity over the steps robots were up, the target velocity, the
     fraction of robots that reached the end without falling, and the mean return.
     """
-    multi = run.make_env(num_envs, **env_overrides)
-    env = multi.env  # robot-level actions: the policy already sums the agents' outputs
+    env = run.make_env(num_envs, view="robots", **env_overrides)
     try:
         options = None if terrain_level is None else {"terrain_level": terrain_level}
         try:
@@ -144,7 +212,7 @@ def evaluate(
         velocity, returns, alive_steps = np.zeros(num_envs), np.zeros(num_envs), np.zeros(num_envs)
         target = float(env.command[:, 0].mean())
         for _ in range(steps):
-            obs, reward, terminated, _, info = env.step(run.policy(multi.split(obs)))
+            obs, reward, terminated, _, info = env.step(run.policy(obs))
             alive = ~fell
             velocity += np.where(alive, info["forward_velocity"], 0.0)
             returns += np.where(alive, reward, 0.0)

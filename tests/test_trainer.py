@@ -147,10 +147,10 @@ def test_load_run_gives_the_trained_actor_and_honours_each_mask_entry(tmp_path):
     loaded = load_run(tmp_path / "run")
     assert loaded.config == trainer.config
     assert loaded.checkpoint == {"iteration": 1, "env_steps": 384}
-    env = loaded.make_env(3)
+    env = loaded.make_env(3, view="robots")
     obs, _ = env.reset(seed=0)
     env.close()
-    merged = torch.as_tensor(env.merge(obs))
+    merged = torch.as_tensor(obs)
     with torch.no_grad():
         normalized = trainer.policy.obs_normalizer(merged)
         expected = trainer.policy.actor(normalized).numpy()
@@ -178,14 +178,61 @@ def test_exported_agent_policy_uses_only_its_own_observation(finished_run):
     policy = loaded.agent_policy()
     env = loaded.make_env(2)
     obs, _ = env.reset(seed=0)
-    robot = loaded.policy(obs)
+    joint = loaded.policy(obs)
     for agent in env.agents:
         action = policy(agent, obs[agent][0])
         assert action.shape == (3,)
-        np.testing.assert_allclose(action, robot[0, env.robot.motor_indices(agent)], atol=1e-5)
+        np.testing.assert_allclose(action, joint[agent][0], atol=1e-5)
     with pytest.raises(ValueError, match="unknown agent"):
         policy("tail", obs["FL_leg"][0])
     env.close()
+
+
+@pytest.mark.parametrize("algo", ["demos", "ppo", "mappo"])
+def test_the_policy_answers_each_env_view_in_its_own_form(algo, finished_run):
+    run = load_run(finished_run(algo))
+    agents_env, robots_env = run.make_env(3), run.make_env(3, view="robots")
+    single = run.parallel_env()
+    obs, _ = agents_env.reset(seed=0)
+    global_obs, _ = robots_env.reset(seed=0)
+    one, _ = single.reset(seed=0)
+    actions = run.policy(obs)
+    assert {a: v.shape for a, v in actions.items()} == {
+        a: (3, agents_env.action_space(a).shape[0]) for a in agents_env.agents
+    }
+    robot_actions = run.policy(global_obs)
+    np.testing.assert_allclose(
+        agents_env.actions.combine(actions, 3), robot_actions, rtol=1e-5, atol=1e-6
+    )
+    single_actions = run.policy(one)
+    assert all(single_actions[a].shape == single.action_space(a).shape for a in single.agents)
+    single.step(single_actions)
+    agents_env.step(actions)
+    robots_env.step(robot_actions)
+    with pytest.raises(ValueError, match="one observation per agent"):
+        run.policy({"FL_leg": obs["FL_leg"]})
+    with pytest.raises(ValueError, match=r"global observations of shape \[N, 41\]"):
+        run.policy(global_obs[:, :5])
+    with pytest.raises(ValueError, match="view must be"):
+        run.make_env(1, view="robot")
+    for env in (agents_env, robots_env, single):
+        env.close()
+
+
+def test_wrong_action_types_are_one_clear_error(finished_run):
+    run = load_run(finished_run("demos"))
+    agents_env, robots_env, single = run.make_env(2), run.make_env(2, "robots"), run.parallel_env()
+    agents_env.reset(seed=0)
+    robots_env.reset(seed=0)
+    single.reset(seed=0)
+    with pytest.raises(TypeError, match="the multi-agent env takes a dict of actions"):
+        agents_env.step(np.zeros((2, 12)))
+    with pytest.raises(TypeError, match=r"takes robot actions as one array of shape \(2, 12\)"):
+        robots_env.step({"FL_leg": np.zeros((2, 12))})
+    with pytest.raises(TypeError, match="step takes a dict of actions, one per agent"):
+        single.step(np.zeros(12))
+    for env in (agents_env, robots_env, single):
+        env.close()
 
 
 def test_checkpoints_are_loaded_safely(tmp_path):

@@ -1,0 +1,47 @@
+"""The README's Python examples, run as written: a loaded run's envs and policy compose."""
+
+from __future__ import annotations
+
+import re
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+from mademos.envs.locomotion import LocomotionEnv
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def python_blocks() -> list[str]:
+    return re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.DOTALL)
+
+
+def test_the_readme_has_its_two_python_examples():
+    blocks = python_blocks()
+    assert len(blocks) == 2
+    assert "parallel_env(" in blocks[0] and "load_run(" in blocks[1]
+
+
+def test_the_readme_examples_step_a_loaded_run_for_full_episodes(
+    finished_run, tmp_path, monkeypatch
+):
+    monkeypatch.chdir(tmp_path)
+    shutil.copytree(finished_run("demos"), tmp_path / "runs" / "quadruped_flat-demos")
+    first, second = python_blocks()
+    exec(first, {})
+    steps, episodes_ended = {1: 0, 16: 0}, {1: 0, 16: 0}
+    step = LocomotionEnv.step
+
+    def counting_step(env, actions):
+        result = step(env, actions)
+        if env.num_envs in steps:
+            steps[env.num_envs] += 1
+            episodes_ended[env.num_envs] += int(np.count_nonzero(result[2] | result[3]))
+        return result
+
+    monkeypatch.setattr(LocomotionEnv, "step", counting_step)
+    namespace: dict = {}
+    exec(second, namespace)
+    assert steps[16] == 2000 and episodes_ended[16] >= 2 * 16  # every robot, both loops
+    assert episodes_ended[1] == 1 and namespace["env"].agents == []  # PettingZoo: one episode
