@@ -48,6 +48,7 @@ def test_agent_actions_combine_into_the_stored_action(algo, tmp_path):
     assert float(trainer.policy.obs_normalizer.count) == 16  # the step saw the batch
 
 
+@pytest.mark.compile
 def test_compiled_rollout_step_matches_eager(tmp_path, monkeypatch):
     monkeypatch.setattr(trainer_module, "COMPILE_MIN_ITERATIONS", 1)
     trainer = make_trainer(tmp_path / "run", "demos")

@@ -53,6 +53,7 @@ def test_disabled_compile_calls_the_function_itself():
     assert wrapped(1) == 2 and calls == [1] and not wrapped.compiled
 
 
+@pytest.mark.compile
 def test_compiled_function_matches_eager():
     def f(x):
         return torch.exp(x).sum(dim=-1)

@@ -3,11 +3,13 @@ compiled) and the grouped branch MLPs."""
 
 from __future__ import annotations
 
+import pytest
 import torch
 
 from mademos.algos.networks import GroupedMLP, _CompiledELU, elu
 
 
+@pytest.mark.compile
 def test_compiled_form_matches_pytorch_elu_and_its_gradient():
     x = torch.linspace(-6.0, 6.0, 241, dtype=torch.float64, requires_grad=True)
     reference = torch.nn.functional.elu(x)
@@ -24,6 +26,7 @@ def test_eager_elu_is_pytorchs():
     assert torch.equal(elu(x), torch.nn.functional.elu(x))
 
 
+@pytest.mark.compile
 def test_compiled_elu_is_the_fused_form():
     x = torch.randn(256, requires_grad=True)
     compiled = torch.compile(lambda t: elu(t).square().sum(), dynamic=False)

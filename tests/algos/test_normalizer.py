@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pytest
 import torch
 
 from mademos.algos.normalizer import RunningNormalizer
@@ -36,6 +37,7 @@ def test_an_empty_batch_changes_nothing():
         assert torch.equal(value, before[name])
 
 
+@pytest.mark.compile
 def test_compiled_update_matches_eager_count_included():
     torch.manual_seed(0)
     eager, compiled = RunningNormalizer(3), RunningNormalizer(3)
