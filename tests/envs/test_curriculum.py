@@ -14,8 +14,8 @@ from mademos.envs.terrain import Terrain, TerrainConfig
 TILE = 4.0
 
 
-def make(num_envs=6, init_level_max=2, seed=0):
-    terrain = Terrain(TerrainConfig(levels=4, tile_size=TILE))
+def make(num_envs=6, init_level_max=2, seed=0, tile=TILE):
+    terrain = Terrain(TerrainConfig(levels=4, tile_size=tile))
     return Curriculum(terrain, num_envs, np.random.default_rng(seed), init_level_max)
 
 
@@ -64,6 +64,22 @@ def test_stay_band_edges(sign):
     curriculum.levels[:] = 2
     curriculum.update(np.arange(5), walked=walked, commanded=np.full(5, 3.0 * sign))
     assert curriculum.levels.tolist() == [1, 2, 2, 2, 3]
+
+
+def test_up_is_beyond_half_of_any_tile_size():
+    # a 5 m tile: up above 2.5 m (not 5 - 2 = 3, not 5 // 2 = 2)
+    curriculum = make(num_envs=3, tile=5.0)
+    curriculum.levels[:] = 1
+    walked = np.array([2.4, 2.6, 2.9])
+    curriculum.update(np.arange(3), walked=walked, commanded=np.full(3, 1.0))
+    assert curriculum.levels.tolist() == [1, 2, 2]
+
+
+def test_down_from_every_row_is_one_row():
+    curriculum = make(num_envs=4)
+    curriculum.levels[:] = [0, 1, 2, 3]
+    curriculum.update(np.arange(4), walked=np.zeros(4), commanded=np.full(4, 3.0))
+    assert curriculum.levels.tolist() == [0, 0, 1, 2]
 
 
 def test_a_robot_without_a_command_that_stands_still_stays():
