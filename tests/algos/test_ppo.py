@@ -76,7 +76,11 @@ def test_gaussian_kl():
     assert float(gaussian_kl(mean, std, mean, wider)) == pytest.approx(expected)
 
 
-@pytest.mark.parametrize(("kl", "expected"), [(0.05, 1e-3 / 1.5), (0.001, 1.5e-3), (0.01, 1e-3)])
+@pytest.mark.parametrize(
+    ("kl", "expected"),
+    # just over twice the target shrinks, just under half of it grows
+    [(0.05, 1e-3 / 1.5), (0.021, 1e-3 / 1.5), (0.001, 1.5e-3), (0.0049, 1.5e-3), (0.01, 1e-3)],
+)
 def test_adaptive_learning_rate(kl, expected):
     assert adapt_learning_rate(1e-3, kl, desired=0.01) == pytest.approx(expected)
 
@@ -176,6 +180,7 @@ def tiny_update_setup(seed=0, actor=None, mean_shift=0.0):
     return policy, storage
 
 
+@pytest.mark.compile
 def test_compiled_update_matches_eager():
     results = []
     for compile in (False, True):
