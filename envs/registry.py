@@ -6,7 +6,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from mademos.config import build, load_yaml, merge
+from mademos.config import build, load_yaml, merge, to_dict
 from mademos.envs.config import EnvConfig, RewardConfig
 from mademos.envs.locomotion import LocomotionEnv
 from mademos.errors import ConfigError
@@ -65,6 +65,9 @@ def env_config(name: str, overrides: dict[str, Any] | None = None) -> EnvConfig:
         rewards = dict(data.get("rewards", {}))
         rewards["scales"] = {**rewards.get("scales", RewardConfig().scales), "gait_contact": 0.0}
         data["rewards"] = rewards
+    # on top of the dataclass defaults, so that an override of one entry of a mapping (one
+    # reward scale) keeps the others
+    data = merge(to_dict(EnvConfig()), data)
     return build(EnvConfig, merge(data, overrides), where=f"env '{name}'")
 
 

@@ -50,14 +50,7 @@ def train_command(args: argparse.Namespace) -> None:
     from mademos.trainer import Trainer
 
     assignments = dict(parse_assignment(text) for text in args.set)
-    flags = {
-        "runner.num_envs": args.num_envs,
-        "runner.total_steps": args.steps,
-        "runner.seed": args.seed,
-        "runner.logger": args.logger,
-    }
-    if args.urdf is not None:
-        flags["env_config.robot"] = str(Path(args.urdf).resolve())
+    flags = run_flags(args)
     if args.resume:
         run_dir = Path(args.resume)
         config, resume = _resumed_config(run_dir, args, flags, assignments)
@@ -65,7 +58,7 @@ def train_command(args: argparse.Namespace) -> None:
         config = _new_config(args, flags, assignments)
         stamp = time.strftime("%Y%m%d-%H%M%S")
         run_dir = Path(
-            args.run_dir or f"runs/{config.env}-{config.algo}-s{config.runner.seed}-{stamp}"
+            args.run_dir or f"runs/{env_label(config)}-{config.algo}-s{config.runner.seed}-{stamp}"
         )
         if run_dir.is_dir() and any(run_dir.iterdir()):
             raise MademosError(
@@ -81,8 +74,8 @@ def train_command(args: argparse.Namespace) -> None:
         )
     try:
         print(
-            f"mademos: training {config.algo} on {config.env} with {config.runner.num_envs} robots "
-            f"for {config.runner.total_steps:,} steps -> {run_dir}",
+            f"mademos: training {config.algo} on {config.env_name} with "
+            f"{config.runner.num_envs} robots for {config.runner.total_steps:,} steps -> {run_dir}",
             file=sys.stderr,
         )
         trainer.train()
@@ -109,8 +102,13 @@ def _new_config(args: argparse.Namespace, flags: dict, assignments: dict):
     from mademos import train_config
     from mademos.envs.registry import CUSTOM
 
-    env = args.env or (CUSTOM if args.urdf is not None else "humanoid_terrain")
-    return train_config.resolve(args.algo or "demos", env, args.config, flags, assignments)
+    env = args.env or (CUSTOM if args.urdf is not None else None)
+    return train_config.resolve(args.algo, env, args.config, flags, assignments)
+
+
+def env_label(config) -> str:
+    """The env's short name for run directories: a registered name, or an env file's stem."""
+    return Path(config.env_name).stem
 
 
 def _resumed_config(run_dir: Path, args: argparse.Namespace, flags: dict, assignments: dict):
@@ -122,8 +120,9 @@ def _resumed_config(run_dir: Path, args: argparse.Namespace, flags: dict, assign
     if not (run_dir / "config.yaml").is_file():
         raise MademosError(f"--resume {run_dir}: not a run directory (no config.yaml)")
     saved = load_yaml(run_dir / "config.yaml")
-    config = build(train_config.TrainConfig, saved, where=f"{run_dir}/config.yaml")
-    for name, given, kept in (("env", args.env, config.env), ("algo", args.algo, config.algo)):
+    config = train_config.from_record(saved, where=f"{run_dir}/config.yaml")
+    given_env = ("env", args.env, config.env_name)
+    for name, given, kept in (given_env, ("algo", args.algo, config.algo)):
         if given is not None and given != kept:
             raise MademosError(
                 f"--resume {run_dir} is a {kept} run, but --{name} {given} was given"
@@ -146,6 +145,20 @@ def _resumed_config(run_dir: Path, args: argparse.Namespace, flags: dict, assign
     return config, False
 
 
+def config_command(args: argparse.Namespace) -> None:
+    """Prints the resolved training config as YAML: `--config` accepts it, and a run trained
+    from it is the run these flags would train."""
+    import yaml
+
+    from mademos.config import parse_assignment
+
+    assignments = dict(parse_assignment(text) for text in args.set)
+    config = _new_config(args, run_flags(args), assignments)
+    data = to_dict(config)
+    data.pop("record")  # written by the run that starts from it
+    print(yaml.safe_dump(data, sort_keys=False), end="")
+
+
 def eval_command(args: argparse.Namespace) -> None:
     """Evaluates a run's deterministic policy for one episode."""
     from mademos.run import evaluate, load_run
@@ -155,7 +168,7 @@ def eval_command(args: argparse.Namespace) -> None:
         run, num_envs=args.num_envs, seed=args.seed, terrain_level=args.terrain_level
     )
     result = {
-        "env": run.config.env,
+        "env": run.config.env_name,
         "algo": run.config.algo,
         "num_envs": args.num_envs,
         "seed": args.seed,
@@ -231,6 +244,42 @@ def add_set_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def add_run_arguments(parser: argparse.ArgumentParser) -> None:
+    """What to train: the arguments `train` and `config` share."""
+    parser.add_argument("--algo", choices=["demos", "ppo", "mappo"], help="default: demos")
+    parser.add_argument(
+        "--env",
+        help="a registered env (default: humanoid_terrain; with --urdf: terrain, the default "
+        "terrain env)",
+    )
+    parser.add_argument(
+        "--urdf",
+        metavar="PATH",
+        help="train this robot instead of the env's own (its gait, feet and contact links are "
+        "dropped: they name the other robot's joints)",
+    )
+    parser.add_argument("--num-envs", type=positive_int, help="robots simulated together")
+    parser.add_argument("--steps", type=positive_int, help="total environment steps")
+    parser.add_argument("--seed", type=int)
+    parser.add_argument(
+        "--config", help="a YAML file of config values (what `mademos config` prints)"
+    )
+    add_set_argument(parser)
+
+
+def run_flags(args: argparse.Namespace) -> dict:
+    """The config values the flags give (None: not given)."""
+    flags = {
+        "runner.num_envs": args.num_envs,
+        "runner.total_steps": args.steps,
+        "runner.seed": args.seed,
+        "runner.logger": getattr(args, "logger", None),
+    }
+    if args.urdf is not None:
+        flags["env.robot"] = str(Path(args.urdf).resolve())
+    return flags
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="mademos", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
@@ -242,29 +291,19 @@ def build_parser() -> argparse.ArgumentParser:
     branches.set_defaults(run=branches_command)
 
     train = commands.add_parser("train", help="train demos, ppo or mappo on an env")
-    train.add_argument("--algo", choices=["demos", "ppo", "mappo"], help="default: demos")
-    train.add_argument(
-        "--env",
-        help="a registered env (default: humanoid_terrain; with --urdf: terrain, the default "
-        "terrain env)",
-    )
-    train.add_argument(
-        "--urdf",
-        metavar="PATH",
-        help="train this robot instead of the env's own (its gait, feet and contact links are "
-        "dropped: they name the other robot's joints)",
-    )
-    train.add_argument("--num-envs", type=positive_int, help="robots simulated together")
-    train.add_argument("--steps", type=positive_int, help="total environment steps")
-    train.add_argument("--seed", type=int)
-    train.add_argument("--config", help="a YAML file of config overrides")
-    add_set_argument(train)
+    add_run_arguments(train)
     train.add_argument(
         "--run-dir", help="where to write the run (default: runs/ENV-ALGO-sSEED-TIME)"
     )
     train.add_argument("--logger", choices=["none", "wandb"])
     train.add_argument("--resume", metavar="RUN_DIR", help="continue a stopped run")
     train.set_defaults(run=train_command)
+
+    config = commands.add_parser(
+        "config", help="print the resolved training config as YAML (for --config)"
+    )
+    add_run_arguments(config)
+    config.set_defaults(run=config_command)
 
     evaluation = commands.add_parser("eval", help="evaluate a run's policy for one episode")
     evaluation.add_argument("run_dir")

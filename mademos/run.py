@@ -18,13 +18,13 @@ from mademos import checkpoint as checkpoints
 from mademos.algos.acceleration import torch_threads
 from mademos.algos.actors import CentralizedActor
 from mademos.algos.ppo import ActorCritic
-from mademos.config import build
+from mademos.config import merge
 from mademos.envs.locomotion import LocomotionEnv
 from mademos.envs.multiagent import BatchedMultiAgentEnv, merge_observations
-from mademos.envs.pettingzoo_env import MademosParallelEnv, parallel_env
+from mademos.envs.pettingzoo_env import MademosParallelEnv
 from mademos.errors import MademosError
-from mademos.policies import ACTION_MODES, make_policy
-from mademos.train_config import TrainConfig
+from mademos.policies import make_policy
+from mademos.train_config import TrainConfig, from_record
 from mademos.trainer import make_env
 
 View = Literal["agents", "robots"]
@@ -63,9 +63,9 @@ class LoadedRun:
 
     def parallel_env(self, render_mode: str | None = None, **overrides: Any) -> MademosParallelEnv:
         """One robot of the run's env as a PettingZoo ParallelEnv, in the run's action mode."""
-        overrides = {**self.config.env_config, **overrides}
-        mode = ACTION_MODES[self.config.algo]
-        return parallel_env(self.config.env, mode, render_mode, **overrides)
+        overrides = merge({"sim": {"nthread": 1}}, overrides)  # one robot: one thread
+        robot = make_env(self.config, 1, **overrides)
+        return MademosParallelEnv(robot.env, robot.action_mode, render_mode)
 
     def policy(self, obs: Observations) -> Observations:
         """The deterministic policy (action means, DEMOS masks applied), in the form of the
@@ -173,7 +173,7 @@ def load_run(run_dir: str | Path, checkpoint: str = "last") -> LoadedRun:
     path = checkpoint_path(run_dir, checkpoint)
     payload = checkpoints.load(path)
     with checkpoints.reading(path):
-        config = build(TrainConfig, payload["config"], where=f"{path} config")
+        config = from_record(payload["config"], where=f"{path}")
 
     probe = make_env(config, 1)
     actor_critic = make_policy(config, probe)
@@ -206,7 +206,7 @@ def evaluate(
         try:
             obs, _ = env.reset(seed=seed, options=options)
         except ValueError as err:
-            raise MademosError(f"env '{run.config.env}': {err}") from err
+            raise MademosError(f"env '{run.config.env_name}': {err}") from err
         steps = env.max_episode_steps if seconds is None else round(seconds / env.dt)
         fell = np.zeros(num_envs, dtype=bool)
         velocity, returns, alive_steps = np.zeros(num_envs), np.zeros(num_envs), np.zeros(num_envs)

@@ -2,21 +2,30 @@
 
 Resolution order (later wins): dataclass defaults (the paper's values) -> configs/train.yaml
 -> configs/algos/<algo>.yaml -> --config FILE -> --num-envs/--steps/--seed -> --set key=value.
+The env's part (`env`, overridden as `--set env.terrain.min_step=...`) is resolved on top of
+the registered env `env_name` once, here; a run records the result, so that loading or
+resuming it never asks the registry again.
 """
 
 from __future__ import annotations
 
+import subprocess
+import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from importlib import resources
+from importlib import metadata, resources
 from pathlib import Path
 from typing import Any
 
 from mademos.algos.acceleration import PRECISIONS
 from mademos.algos.ppo import PPOConfig
 from mademos.config import build, load_yaml, merge, set_dotted
+from mademos.envs.config import EnvConfig
+from mademos.envs.registry import env_config
 from mademos.errors import ConfigError
 
 ALGOS = ("demos", "ppo", "mappo")
+DEFAULT_ALGO, DEFAULT_ENV = "demos", "humanoid_terrain"
 COMPILE_MIN_ITERATIONS = 200
 LOGGERS = ("none", "wandb")
 
@@ -78,28 +87,67 @@ class RunnerConfig:
 
 
 @dataclass
+class RunRecord:
+    """What trained a run, written when it starts (not a setting).
+
+    Attributes:
+        mademos_version: the installed package's version.
+        git_commit: the commit of the checkout mademos ran from, with `-dirty` when it had
+            uncommitted changes; None outside a git checkout.
+    """
+
+    mademos_version: str = ""
+    git_commit: str | None = None
+
+    @classmethod
+    def now(cls) -> RunRecord:
+        return cls(metadata.version("mademos"), git_commit())
+
+
+def git_commit() -> str | None:
+    """HEAD of the git checkout this file is in (`-dirty` with uncommitted changes), or None."""
+    folder = str(Path(__file__).resolve().parent)
+
+    def git(*args: str) -> str:
+        done = subprocess.run(
+            ["git", "-C", folder, *args], capture_output=True, text=True, timeout=10, check=True
+        )
+        return done.stdout.strip()
+
+    try:
+        commit = git("rev-parse", "HEAD")
+        dirty = git("status", "--porcelain", "--untracked-files=no")
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return f"{commit}-dirty" if dirty else commit
+
+
+@dataclass
 class TrainConfig:
     """Everything a run needs; saved as config.yaml in the run directory.
 
     Attributes:
         algo: demos, ppo or mappo.
-        env: a registered env name (or an env YAML path).
-        env_config: overrides of the env's config (same keys as configs/envs/*.yaml).
+        env_name: the registered env (or env YAML file) `env` was resolved from.
+        env: the env's whole config, resolved once (robot, terrain, rewards, gait,
+            randomization, commands).
         actor_hidden: actor MLP sizes (ppo: [512, 256, 128]; demos and mappo: [256, 128, 64]
             per branch).
         critic_hidden: the centralized critic's MLP sizes.
         connection_threshold: eta, relative connection strength below which a connection is
             weak (paper: 0.04); drawn in the connection-strength plot.
+        record: what trained the run.
     """
 
-    algo: str = "demos"
-    env: str = "humanoid_terrain"
-    env_config: dict[str, Any] = field(default_factory=dict)
+    algo: str = DEFAULT_ALGO
+    env_name: str = DEFAULT_ENV
+    env: EnvConfig = field(default_factory=EnvConfig)
     runner: RunnerConfig = field(default_factory=RunnerConfig)
     ppo: PPOConfig = field(default_factory=PPOConfig)
     actor_hidden: list[int] = field(default_factory=lambda: [256, 128, 64])
     critic_hidden: list[int] = field(default_factory=lambda: [512, 256, 128])
     connection_threshold: float = 0.04
+    record: RunRecord = field(default_factory=RunRecord)
 
     def __post_init__(self):
         if self.algo not in ALGOS:
@@ -126,26 +174,52 @@ def config_file(*parts: str) -> Path:
 
 
 def resolve(
-    algo: str,
-    env: str,
+    algo: str | None = None,
+    env: str | None = None,
     config_path: str | Path | None = None,
     flags: dict[str, Any] | None = None,
     assignments: dict[str, Any] | None = None,
 ) -> TrainConfig:
-    """The training config for `algo` on `env` with every override applied and checked."""
+    """The training config for `algo` on the registered env `env` with every override
+    applied and checked. A `--config` file may name both (`algo`, `env_name`); otherwise they
+    default to demos on humanoid_terrain."""
+    given = load_yaml(Path(config_path)) if config_path is not None else {}
+    algo = algo or given.get("algo") or DEFAULT_ALGO
+    env = env or given.get("env_name") or DEFAULT_ENV
     if algo not in ALGOS:
         raise ConfigError(f"unknown algorithm '{algo}'; choose one of {', '.join(ALGOS)}")
     data: dict[str, Any] = load_yaml(config_file("train.yaml"))
     data = merge(data, load_yaml(config_file("algos", f"{algo}.yaml")))
-    if config_path is not None:
-        data = merge(data, load_yaml(Path(config_path)))
-    data = merge(data, {"algo": algo, "env": env})
+    data = merge(data, given)
+    data = merge(data, {"algo": algo, "env_name": env})
     data = set_dotted(data, {k: v for k, v in (flags or {}).items() if v is not None})
-    for key in assignments or {}:
-        if key.startswith("env."):
-            raise ConfigError(
-                f"--set {key}: 'env' is the env's name; its values are under env_config "
-                f"(--set env_config.{key[4:]}=...)"
-            )
     data = set_dotted(data, assignments or {})
+    data.pop("record", None)  # written by the run that starts from this config
+    overrides = data.pop("env", None) or {}
+    if not isinstance(overrides, Mapping):
+        raise ConfigError(
+            f"config.env: expected a mapping of env settings (the env's name is env_name), "
+            f"got {overrides!r}"
+        )
+    data["env"] = env_config(env, dict(overrides))
     return build(TrainConfig, data, where="config")
+
+
+def from_record(data: Mapping[str, Any], where: str) -> TrainConfig:
+    """The config a run recorded (its config.yaml or a checkpoint's `config`).
+
+    Runs recorded before configs held their env (`env` was the env's name, `env_config` its
+    overrides) are rebuilt from today's registry, with a warning: their env may differ from
+    the one they trained on.
+    """
+    if isinstance(data.get("env"), str):
+        warnings.warn(
+            f"{where} was recorded before runs kept their env's config; its env "
+            f"'{data['env']}' is rebuilt from today's registry and may differ from the one it "
+            "trained on",
+            stacklevel=2,
+        )
+        data = dict(data)
+        name, overrides = data.pop("env"), data.pop("env_config", {}) or {}
+        data.update(env_name=name, env=env_config(name, overrides))
+    return build(TrainConfig, data, where=where)

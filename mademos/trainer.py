@@ -7,6 +7,7 @@ A run directory holds config.yaml, checkpoints/, metrics.csv and plots/.
 
 from __future__ import annotations
 
+import dataclasses
 import shutil
 import time
 from pathlib import Path
@@ -22,15 +23,16 @@ from mademos.algos.actors import DemosActor
 from mademos.algos.ppo import PPO
 from mademos.algos.storage import RolloutStorage
 from mademos.collector import RolloutCollector
-from mademos.config import to_dict
+from mademos.config import build, merge, to_dict
+from mademos.envs.config import EnvConfig
+from mademos.envs.locomotion import LocomotionEnv
 from mademos.envs.multiagent import BatchedMultiAgentEnv
-from mademos.envs.registry import make
 from mademos.errors import ConfigError, MademosError
 from mademos.loggers import CsvLogger, WandbLogger
 from mademos.plots import connection_grid, learning_curve, read_metrics
 from mademos.policies import ACTION_MODES, make_policy
 from mademos.stop_signals import StopRequest
-from mademos.train_config import COMPILE_MIN_ITERATIONS, TrainConfig
+from mademos.train_config import COMPILE_MIN_ITERATIONS, RunRecord, TrainConfig
 
 
 def pick_device(name: str) -> torch.device:
@@ -44,19 +46,24 @@ def pick_device(name: str) -> torch.device:
 def make_env(
     config: TrainConfig, num_envs: int | None = None, **overrides: Any
 ) -> BatchedMultiAgentEnv:
-    """The run's multi-agent env (its env config plus `overrides`)."""
-    env_overrides = {**config.env_config, **overrides}
-    env = make(
-        config.env,
+    """The run's multi-agent env: its recorded env config with nested `overrides` merged in
+    (e.g. `terrain=None`, `sim={"nthread": 1}`), `num_envs` robots (default: the run's)."""
+    env_config = config.env
+    if overrides:
+        merged = merge(to_dict(config.env), overrides)
+        env_config = build(EnvConfig, merged, where=f"env '{config.env_name}'")
+    env = LocomotionEnv(
+        env_config,
         num_envs=num_envs or config.runner.num_envs,
         seed=config.runner.seed,
-        **env_overrides,
+        name=Path(config.env_name).stem,
     )
     return BatchedMultiAgentEnv(env, ACTION_MODES[config.algo])
 
 
 class Trainer:
-    """Trains `config.algo` on `config.env`, writing into `run_dir`.
+    """Trains `config.algo` on `config.env`, writing into `run_dir`; a new run's config gets
+    its `record` (version, commit) here.
 
     Args:
         config: the resolved training config.
@@ -65,6 +72,8 @@ class Trainer:
     """
 
     def __init__(self, config: TrainConfig, run_dir: Path, resume: bool = False):
+        if not resume:
+            config = dataclasses.replace(config, record=RunRecord.now())
         self.config, self.run_dir = config, Path(run_dir)
         r = config.runner
         if r.torch_threads:
@@ -109,6 +118,7 @@ class Trainer:
         else:
             self._create_run_dir()
             self.collector.reset(r.seed)
+        self._write_record()  # on resume too: a --set given then changes what the run is
         self.wandb = (
             WandbLogger(self.run_dir, self.run_dir.name, to_dict(config), self.wandb_id)
             if r.logger == "wandb"
@@ -124,13 +134,17 @@ class Trainer:
             raise MademosError(f"run directory {self.run_dir} is a file")
         try:
             self.run_dir.mkdir(parents=True, exist_ok=True)
-            (self.run_dir / "config.yaml").write_text(
-                yaml.safe_dump(to_dict(self.config), sort_keys=False)
-            )
         except OSError as err:
             raise MademosError(
                 f"cannot create run directory {self.run_dir}: {err.strerror}"
             ) from None
+
+    def _write_record(self) -> None:
+        """config.yaml: the whole resolved config, written through a temporary file."""
+        path = self.run_dir / "config.yaml"
+        tmp = path.with_name(f".{path.name}.tmp")
+        tmp.write_text(yaml.safe_dump(to_dict(self.config), sort_keys=False))
+        tmp.replace(path)
 
     # -- the loop ------------------------------------------------------------------------------
 
@@ -251,7 +265,7 @@ class Trainer:
         metrics = read_metrics(self.run_dir / "metrics.csv")
         plots = self.run_dir / "plots"
         plots.mkdir(exist_ok=True)
-        label = f"{self.config.algo} on {self.config.env}"
+        label = f"{self.config.algo} on {self.config.env_name}"
         learning_curve({label: metrics}, plots / "learning_curve.png", title=label)
         if isinstance(self.policy.actor, DemosActor):
             connection_grid(

@@ -19,7 +19,7 @@ from mademos.trainer import Trainer
 TIMING = {"steps_per_s", "collect_s", "update_s"}
 # 0.3 s episodes: every robot's episode ends in every iteration (24 steps of 0.02 s), so
 # episode statistics, resets and the env's random generator all take part in the comparison
-SHORT_EPISODES = {"env_config.episode_length_s": 0.3, "runner.save_interval": 50}
+SHORT_EPISODES = {"env.episode_length_s": 0.3, "runner.save_interval": 50}
 ITERATIONS = 4
 
 

@@ -22,7 +22,7 @@ from mademos.train_config import COMPILE_MIN_ITERATIONS
 from mademos.trainer import Trainer, pick_device
 from tests.conftest import FLOAT32
 
-EASY = {"env_config.episode_length_s": 5.0}
+EASY = {"env.episode_length_s": 5.0}
 TIMING = {"steps_per_s", "collect_s", "update_s"}
 
 
@@ -265,9 +265,10 @@ def test_a_failing_logger_never_stops_training(tmp_path, monkeypatch):
         (["--env", "hexapod_flat"], "unknown env 'hexapod_flat'"),
         (["--set", "ppo.learning_rate=-1e-3"], "learning_rate must be positive"),
         (["--set", "ppo.lerning_rate=1e-3"], "unknown key 'lerning_rate'"),
-        (["--set", "env_config.sim.substeps=0"], "substeps"),
-        (["--set", "env.terrain.min_step=0.02"], "--set env_config.terrain.min_step=..."),
-        (["--set", "env_config.terrain.min_step=0.5"], "need 0 <= min_step <= max_step"),
+        (["--set", "env.sim.substeps=0"], "substeps"),
+        (["--set", "env_config.terrain.min_step=0.02"], "unknown key 'env_config'"),
+        (["--set", "env=quadruped_flat"], "config.env: expected a mapping of env settings"),
+        (["--set", "env.terrain.min_step=0.5"], "need 0 <= min_step <= max_step"),
         (["--set", "runner.precision=float16"], "precision must be one of"),
         (["--set", "runner.rollout_threads=-1"], "rollout_threads must be at least 0"),
         (
@@ -396,7 +397,7 @@ def test_a_run_directory_that_is_a_file_or_cannot_be_made_is_one_clear_line(tmp_
 def test_same_seed_same_run_bit_for_bit(tmp_path):
     # 0.3 s episodes: every robot resets in every iteration, so the env's generator, resets
     # and episode statistics are part of what must repeat
-    short = {"env_config.episode_length_s": 0.3}
+    short = {"env.episode_length_s": 0.3}
     results, trainers = [], []
     for name in ("a", "b"):
         trainer = Trainer(config("demos", iterations=2, **short), tmp_path / name)
@@ -499,7 +500,7 @@ def test_demos_logs_motor_strength_for_motors_on_several_branches(tmp_path):
     }
     flags = {"runner.num_envs": 8, "runner.total_steps": 24 * 8, "runner.progress": False}
     cfg = train_config.resolve(
-        "demos", "humanoid_flat", flags=flags, assignments={"env_config.branches": branches}
+        "demos", "humanoid_flat", flags=flags, assignments={"env.branches": branches}
     )
     trainer = Trainer(cfg, tmp_path / "run")
     row = trainer.run_iteration()
@@ -603,7 +604,7 @@ def test_cli_trains_evaluates_and_resumes_a_urdf_given_with_urdf(write_urdf, tmp
     assert main(["train", "--urdf", str(urdf), *quick, "--steps", "96", "--run-dir", str(run)]) == 0
     assert "has no reference gait: its style reward is gait_pose" in capsys.readouterr().err
     saved = load_yaml(run / "config.yaml")
-    assert saved["env"] == "terrain" and saved["env_config"]["robot"] == str(urdf.resolve())
+    assert saved["env_name"] == "terrain" and saved["env"]["robot"] == str(urdf.resolve())
     assert main(["train", "--resume", str(run), "--steps", "192"]) == 0
     assert [r["iteration"] for r in rows(run)] == ["1", "2"]
     assert main(["eval", str(run), "--num-envs", "2", "--json"]) == 0

@@ -1,0 +1,106 @@
+"""A run records everything it was trained on; loading and resuming build from the record."""
+
+from __future__ import annotations
+
+import shutil
+
+import pytest
+import yaml
+
+from mademos import train_config
+from mademos.cli import main
+from mademos.config import load_yaml
+from mademos.envs import registry
+from mademos.envs.config import RewardConfig
+from mademos.run import load_run
+
+QUICK = ["--num-envs", "4", "--steps", "96", "--set", "runner.progress=false"]
+
+
+def test_the_record_holds_the_whole_env_the_code_and_its_version(finished_run):
+    saved = load_yaml(finished_run("ppo") / "config.yaml")
+    assert saved["env_name"] == "quadruped_flat"
+    env = saved["env"]
+    assert env["commands"]["forward_velocity"] == 0.6  # from configs/envs/quadruped_flat.yaml
+    assert env["gait"]["joints"]["FL_calf_joint"] == {"amplitude": 0.25, "phase": 0.0}
+    assert env["rewards"]["scales"]["tracking_lin_vel"] == 1.0 and env["terrain"] is None
+    assert saved["record"]["mademos_version"] == "0.1.0"
+    assert saved["record"]["git_commit"] is None or len(saved["record"]["git_commit"]) >= 40
+
+
+def test_a_run_keeps_its_env_when_the_registry_changes(finished_run, tmp_path, monkeypatch):
+    configs = tmp_path / "envs"
+    shutil.copytree(registry.env_config_dir(), configs)
+    changed = configs / "quadruped_flat.yaml"
+    text = changed.read_text().replace("forward_velocity: 0.6", "forward_velocity: 1.1")
+    changed.write_text(text)
+    monkeypatch.setattr(registry, "env_config_dir", lambda: configs)
+    assert registry.env_config("quadruped_flat").commands.forward_velocity == 1.1
+    run = load_run(finished_run("ppo"))
+    env = run.make_env(2, view="robots")
+    env.reset(seed=0)
+    assert env.command[:, 0].tolist() == [0.6, 0.6]  # what it trained on
+    env.close()
+
+
+def test_resume_with_set_rewrites_the_record(finished_run, tmp_path):
+    run = shutil.copytree(finished_run("ppo"), tmp_path / "run")
+    before = load_yaml(run / "config.yaml")
+    args = ["train", "--resume", str(run), "--steps", "768"]
+    assert main([*args, "--set", "env.commands.forward_velocity=0.4"]) == 0
+    after = load_yaml(run / "config.yaml")
+    assert after["env"]["commands"]["forward_velocity"] == 0.4
+    assert after["runner"]["total_steps"] == 768
+    assert after["record"] == before["record"]  # the code that started it
+    resumed = load_run(run)
+    assert resumed.config.env.commands.forward_velocity == 0.4
+    assert resumed.checkpoint["iteration"] == 2
+
+
+def test_set_reaches_any_env_value_and_keeps_the_rest(tmp_path):
+    assignments = {
+        "env.terrain.min_step": 0.03,
+        "env.rewards.scales.torques": -2e-4,
+        "env.gait.joints.left_knee.amplitude": 0.1,
+    }
+    config = train_config.resolve("demos", "humanoid_terrain", assignments=assignments)
+    assert config.env.terrain.min_step == 0.03
+    assert config.env.terrain.max_step == 0.08  # the rest from humanoid_terrain.yaml
+    scales = config.env.rewards.scales
+    assert scales == {**RewardConfig().scales, "torques": -2e-4}
+    assert config.env.gait.joints["left_knee"].amplitude == 0.1
+    assert config.env.gait.joints["left_knee"].phase == 0.5  # humanoid_flat.yaml's
+
+
+def test_mademos_config_prints_what_config_accepts_and_reproduces(tmp_path, capsys):
+    args = ["--algo", "mappo", "--env", "quadruped_terrain", "--seed", "3"]
+    assert main(["config", *args, "--set", "env.terrain.min_step=0.07"]) == 0
+    printed = capsys.readouterr().out
+    (tmp_path / "run.yaml").write_text(printed)
+    expected = train_config.resolve(
+        "mappo",
+        "quadruped_terrain",
+        flags={"runner.seed": 3},
+        assignments={"env.terrain.min_step": 0.07},
+    )
+    again = train_config.resolve(config_path=tmp_path / "run.yaml")
+    assert again == expected
+    assert again.algo == "mappo" and again.env.terrain.min_step == 0.07
+    assert "record" not in yaml.safe_load(printed)
+    run = tmp_path / "trained"
+    trained = ["train", "--config", str(tmp_path / "run.yaml"), *QUICK, "--run-dir", str(run)]
+    assert main(trained) == 0
+    assert load_run(run).config.env == expected.env
+
+
+def test_a_run_recorded_before_runs_kept_their_env_loads_with_a_warning(finished_run, tmp_path):
+    run = shutil.copytree(finished_run("ppo"), tmp_path / "old")
+    saved = load_yaml(run / "config.yaml")
+    saved.pop("record")
+    old = {**saved, "env": saved.pop("env_name"), "env_config": {"episode_length_s": 5.0}}
+    old.pop("env_name", None)
+    (run / "config.yaml").write_text(yaml.safe_dump(old))
+    with pytest.warns(UserWarning, match="rebuilt from today's registry"):
+        config = train_config.from_record(old, where="old/config.yaml")
+    assert config.env_name == "quadruped_flat" and config.env.episode_length_s == 5.0
+    assert config.env.commands.forward_velocity == 0.6
