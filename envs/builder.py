@@ -19,10 +19,10 @@ import numpy as np
 import trimesh
 import yourdfpy
 
-from mademos.branches import depth_first
 from mademos.errors import UrdfError
 from mademos.robot import Robot
-from mademos.urdf import ACTUATED_TYPES, UrdfWarning, repaired_inertial
+from mademos.robot.branches import depth_first
+from mademos.robot.urdf import ACTUATED_TYPES, UrdfWarning, repaired_inertial
 
 MUJOCO_MESH_FORMATS = (".stl", ".obj", ".msh")  # MuJoCo reads only binary STL
 # Bodies take their inertia from the URDF, but MuJoCo still computes each mesh's own (to frame

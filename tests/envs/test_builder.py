@@ -9,9 +9,8 @@ import trimesh
 
 from mademos import Robot
 from mademos.envs.builder import HOME, BuilderConfig, build_model
-from mademos.urdf import UrdfWarning
-
-from ..conftest import INERTIAL, urdf_text
+from mademos.robot.urdf import UrdfWarning
+from tests.conftest import INERTIAL, urdf_text
 
 ROBOTS = ["quadruped", "humanoid", "quadruped_arm"]
 
@@ -152,7 +151,7 @@ def test_third_party_urdf_with_package_meshes(tmp_path):
 
 
 def test_a_mimic_joint_follows_its_leader_without_an_actuator(write_urdf):
-    from ..test_robot import gripper
+    from tests.robot.test_robot import gripper
 
     robot = Robot.from_urdf(write_urdf(gripper(multiplier=-2.0, offset=0.01)))
     model = build_model(robot)

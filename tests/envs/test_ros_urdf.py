@@ -8,9 +8,8 @@ import warnings
 import numpy as np
 
 from mademos.envs import make
-
-from ..test_robot import humanoid_legs_with_sole_frames
-from ..test_urdf import TRANSMISSION
+from tests.robot.test_robot import humanoid_legs_with_sole_frames
+from tests.robot.test_urdf import TRANSMISSION
 
 
 def test_a_ros_style_urdf_builds_and_steps_without_warnings(write_urdf):

@@ -13,9 +13,9 @@ import numpy as np
 import yaml
 import yourdfpy
 
-from mademos import branches as division
-from mademos import urdf as urdf_io
 from mademos.errors import ConfigError, UrdfError
+from mademos.robot import branches as division
+from mademos.robot import urdf as urdf_io
 
 BUNDLED = ("quadruped", "humanoid", "quadruped_arm")
 
@@ -146,7 +146,7 @@ class Robot:
         """
         if name not in BUNDLED:
             raise ConfigError(f"unknown bundled robot '{name}'; choose one of {', '.join(BUNDLED)}")
-        assets = resources.files("mademos.envs") / "assets"
+        assets = resources.files("mademos.robot") / "assets"
         pose = yaml.safe_load((assets / f"{name}.yaml").read_text())
         settings = {k: pose[k] for k in ("default_angles", "base_height", "feet") if k in pose}
         given = {k: v for k, v in options.items() if v is not None}

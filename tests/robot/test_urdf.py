@@ -6,9 +6,8 @@ import numpy as np
 import pytest
 
 from mademos import Robot, UrdfError
-from mademos.urdf import UrdfWarning
-
-from .conftest import urdf_text
+from mademos.robot.urdf import UrdfWarning
+from tests.conftest import urdf_text
 
 R = "revolute"
 LEG = [("hip", R, "base", "thigh"), ("knee", R, "thigh", "shin")]

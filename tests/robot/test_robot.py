@@ -6,9 +6,8 @@ import numpy as np
 import pytest
 
 from mademos import ConfigError, Robot, UrdfError
-from mademos.urdf import UrdfWarning
-
-from .conftest import INERTIAL, urdf_text
+from mademos.robot.urdf import UrdfWarning
+from tests.conftest import INERTIAL, urdf_text
 
 
 def test_motor_limits_come_from_the_urdf():
