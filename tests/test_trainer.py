@@ -44,26 +44,58 @@ def rows(run_dir):
         return list(csv.DictReader(handle))
 
 
+# CI-sized learning: 30 iterations of 64 robots (46k steps) with a fixed, larger learning
+# rate; the paper-sized checks are the slow tier (tests/test_learning.py). This early the total
+# reward sits near its clip at zero, so the task's own term is the signal.
+FAST = {"ppo.desired_kl": 0.0, "ppo.learning_rate": 1e-3}
+
+
+@pytest.fixture(scope="module")
+def short_runs(tmp_path_factory):
+    """short_runs(algo, demos_lambda=None) -> the metrics rows of a CI-sized run, trained once
+    per module."""
+    cache: dict = {}
+
+    def get(algo, demos_lambda=None):
+        if (algo, demos_lambda) not in cache:
+            extra = {} if demos_lambda is None else {"ppo.demos_lambda": demos_lambda}
+            run = tmp_path_factory.mktemp(f"{algo}-{demos_lambda}") / "run"
+            trainer = Trainer(config(algo, num_envs=64, iterations=30, **FAST, **extra), run)
+            trainer.train()
+            trainer.close()
+            cache[algo, demos_lambda] = rows(run)
+        return cache[algo, demos_lambda]
+
+    return get
+
+
+def early_and_late(metrics, columns, count=5):
+    """Means of `columns` over the first and the last `count` iterations (NaN rows skipped)."""
+    values = np.array([[float(r[c]) for c in columns] for r in metrics])
+    return float(np.nanmean(values[:count])), float(np.nanmean(values[-count:]))
+
+
 @pytest.mark.parametrize("algo", ["ppo", "demos", "mappo"])
-def test_short_training_improves_reward(algo, tmp_path):
-    # CI-sized: 46k steps with a fixed, larger learning rate; the paper-sized learning checks
-    # are benchmarks (docs/BENCHMARKS.md). This early the total reward sits near its clip at
-    # zero, so the task's own term is the signal: over seeds 0-2 it grew 1.7-4.5x here
-    fast = {"ppo.desired_kl": 0.0, "ppo.learning_rate": 1e-3}
-    trainer = Trainer(config(algo, num_envs=64, iterations=30, **fast), tmp_path / algo)
-    trainer.train()
-    trainer.close()
-    metrics = rows(tmp_path / algo)
+def test_short_training_learns_to_walk_forward_and_falls_less(algo, short_runs):
+    metrics = short_runs(algo)
     assert len(metrics) == 30
+    early, late = early_and_late(metrics, ["reward/tracking_lin_vel"])
+    assert late > 1.4 * early and late > 0.005
+    early, late = early_and_late(metrics, ["forward_velocity"])
+    assert late > early + 0.05 and late > 0.0
+    early, late = early_and_late(metrics, ["fall_rate"])
+    assert late < 0.9 and late < early
 
-    def early_and_late(column):
-        values = [float(r[column]) for r in metrics]
-        return np.mean(values[:5]), np.mean(values[-5:])
 
-    early, late = early_and_late("reward/tracking_lin_vel")
-    assert late > 1.4 * early
-    early, late = early_and_late("forward_velocity")
-    assert late > early + 0.05
+def test_the_demos_penalty_weakens_off_branch_connections_in_training(short_runs):
+    penalized, free = short_runs("demos"), short_runs("demos", demos_lambda=0.0)
+    columns = [c for c in penalized[0] if c.startswith("connection/")]
+    assert len(columns) == 12  # 4 branches, every ordered pair
+    early, late = early_and_late(penalized, columns, count=3)
+    _, late_free = early_and_late(free, columns, count=3)
+    assert late < 0.8 * early
+    # learning alone also moves C_ij / C_jj (the own outputs grow), but less
+    assert late < 0.9 * late_free
 
 
 def test_run_directory_contents(tmp_path):
