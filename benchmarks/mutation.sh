@@ -9,7 +9,7 @@
 #   git worktree add /work/mut HEAD
 #   python3 -m venv /work/venv-mut && . /work/venv-mut/bin/activate
 #   pip install torch==2.13.0 && pip install -e '/work/mut[test]' && pip install cosmic-ray
-#   cd /work/mut && benchmarks/mutation.sh            # all four modules
+#   cd /work/mut && benchmarks/mutation.sh            # all six modules
 #   cd /work/mut && benchmarks/mutation.sh demos ppo  # some of them
 #
 # MUTATION_MINUTES=N stops each module's run after N minutes (default: run every mutant).
@@ -33,11 +33,12 @@ export MUJOCO_GL=${MUJOCO_GL:-egl}
 export OMP_NUM_THREADS=1  # one worker, one thread: the machine is shared
 
 # Definitions left out of a module's session: ppo.py's config checks and constructors are not
-# "the PPO losses" that the mutation goal covers (tests/algos/test_ppo.py tests them anyway).
-declare -A skip=([ppo]="__post_init__ PPOConfig __init__")
+# "the PPO losses" that the mutation goal covers (tests/algos/test_ppo.py tests them anyway);
+# nor are collector.py's constructors (the wiring of env, policy and storage).
+declare -A skip=([ppo]="__post_init__ PPOConfig __init__" [collector]="__init__")
 
 modules=("$@")
-[[ ${#modules[@]} -gt 0 ]] || modules=(demos ppo storage curriculum)
+[[ ${#modules[@]} -gt 0 ]] || modules=(demos ppo storage curriculum rewards collector)
 for name in "${modules[@]}"; do
     config="benchmarks/mutation/$name.toml"
     module=$(python -c "import tomllib; print(tomllib.load(open('$config', 'rb'))['cosmic-ray']['module-path'])")
