@@ -136,31 +136,31 @@ class PPO:
     """The update: clipped surrogate + value loss - entropy bonus (+ lambda J_de for DEMOS).
 
     Args:
-        policy: the actor-critic being trained, already on its device.
+        actor_critic: the actor-critic being trained, already on its device.
         config: hyperparameters.
         bfloat16: run the networks' matrix products in bfloat16 (parameters, losses and the
             optimizer stay float32).
-        compile: compute the losses (and their backward) with torch.compile.
+        compiled: compute the losses (and their backward) with torch.compile.
     """
 
     def __init__(
         self,
-        policy: ActorCritic,
+        actor_critic: ActorCritic,
         config: PPOConfig,
         bfloat16: bool = False,
-        compile: bool = False,
+        compiled: bool = False,
     ):
-        self.policy, self.config, self.bfloat16 = policy, config, bfloat16
-        self.device = next(policy.parameters()).device
+        self.actor_critic, self.config, self.bfloat16 = actor_critic, config, bfloat16
+        self.device = next(actor_critic.parameters()).device
         self.learning_rate = config.learning_rate
         # the fused kernel: one pass over all parameters, 3x faster than foreach on CPU
         self.optimizer = torch.optim.AdamW(
-            policy.parameters(),
+            actor_critic.parameters(),
             lr=config.learning_rate,
             weight_decay=config.weight_decay,
             fused=True,
         )
-        self.minibatch_losses = Compiled(self._minibatch_losses, compile)
+        self.minibatch_losses = Compiled(self._minibatch_losses, compiled)
 
     def _minibatch_losses(self, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
         with network_precision(self.device, self.bfloat16):
@@ -168,7 +168,7 @@ class PPO:
 
     def losses(self, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
         """Every loss term of one minibatch (normalized obs and states) as scalars."""
-        c, actor = self.config, self.policy.actor
+        c, actor = self.config, self.actor_critic.actor
         demos = isinstance(actor, DemosActor) and c.demos_lambda > 0
         outputs = actor.branch_outputs(batch["obs"]).float() if demos else None
         mean = outputs.sum(dim=1) if outputs is not None else actor(batch["obs"]).float()
@@ -180,7 +180,7 @@ class PPO:
         terms = {
             "surrogate": surrogate_loss(log_probs, batch["log_probs"], advantages, c.clip),
             "value": value_loss(
-                self.policy.critic(batch["states"]).float(),
+                self.actor_critic.critic(batch["states"]).float(),
                 batch["values"],
                 batch["returns"],
                 c.clip,
@@ -219,12 +219,12 @@ class PPO:
                     group["lr"] = self.learning_rate
             self.optimizer.zero_grad(set_to_none=True)
             self.total_loss(terms).backward()
-            nn.utils.clip_grad_norm_(self.policy.parameters(), c.max_grad_norm)
+            nn.utils.clip_grad_norm_(self.actor_critic.parameters(), c.max_grad_norm)
             self.optimizer.step()
             for name, value in terms.items():
                 sums[name] = sums.get(name, 0.0) + float(value.detach())
             count += 1
         means = {f"loss/{name}": total / count for name, total in sums.items()}
         means["learning_rate"] = self.learning_rate
-        means["action_std"] = float(self.policy.actor.log_std.detach().exp().mean())
+        means["action_std"] = float(self.actor_critic.actor.log_std.detach().exp().mean())
         return means

@@ -11,7 +11,7 @@ Two action modes (paper, Preliminary):
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, Literal
+from typing import Literal
 
 import gymnasium as gym
 import numpy as np
@@ -110,15 +110,19 @@ class BatchedMultiAgentEnv:
     """A dict-of-agents view over a batched `LocomotionEnv` with a shared reward.
 
     Attributes:
-        env: the underlying batched env.
+        env: the underlying batched env (its malfunctions, terrain, physics...).
         agents, possible_agents: branch names.
         num_envs: N.
+        robot: the `Robot`.
+        layout: the global and per-branch observation layout.
+        state_dim: size of the privileged state.
         observation_index: agent -> indices of its local observation in the global one.
     """
 
     def __init__(self, env: LocomotionEnv, action_mode: ActionMode = "global"):
         self.env, self.action_mode = env, action_mode
-        self.num_envs = env.num_envs
+        self.num_envs, self.robot, self.layout = env.num_envs, env.robot, env.layout
+        self.state_dim = env.state_dim
         self.actions = BranchActions(env, action_mode)
         self.possible_agents = list(self.actions.agents)
         self.agents = list(self.possible_agents)
@@ -178,9 +182,3 @@ class BatchedMultiAgentEnv:
 
     def close(self) -> None:
         self.env.close()
-
-    def __getattr__(self, name: str) -> Any:
-        # robot, model, dt, motor_noise, motor_stuck ... come from the batched env
-        if name == "env":
-            raise AttributeError(name)
-        return getattr(self.env, name)

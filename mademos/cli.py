@@ -47,7 +47,7 @@ def branches_command(args: argparse.Namespace) -> None:
 def train_command(args: argparse.Namespace) -> None:
     """Trains demos, ppo or mappo; writes a run directory."""
     from mademos.config import parse_assignment
-    from mademos.trainer import Trainer
+    from mademos.training.trainer import Trainer
 
     assignments = dict(parse_assignment(text) for text in args.set)
     flags = run_flags(args)
@@ -99,8 +99,8 @@ def train_command(args: argparse.Namespace) -> None:
 
 
 def _new_config(args: argparse.Namespace, flags: dict, assignments: dict):
-    from mademos import train_config
     from mademos.envs.registry import CUSTOM
+    from mademos.training import train_config
 
     env = args.env or (CUSTOM if args.urdf is not None else None)
     return train_config.resolve(args.algo, env, args.config, flags, assignments)
@@ -114,8 +114,8 @@ def env_label(config) -> str:
 def _resumed_config(run_dir: Path, args: argparse.Namespace, flags: dict, assignments: dict):
     """The config of the run in `run_dir` with the new flags and `--set` values, and whether
     there is a checkpoint to resume from (a run stopped before its first save starts again)."""
-    from mademos import train_config
     from mademos.config import build, load_yaml
+    from mademos.training import train_config
 
     if not (run_dir / "config.yaml").is_file():
         raise MademosError(f"--resume {run_dir}: not a run directory (no config.yaml)")
@@ -188,7 +188,7 @@ def eval_command(args: argparse.Namespace) -> None:
 def plot_command(args: argparse.Namespace) -> None:
     """Learning curves of several runs on the same axes."""
     from mademos.config import load_yaml
-    from mademos.plots import learning_curve, read_metrics
+    from mademos.training.plots import learning_curve, read_metrics
 
     runs = {}
     for run_dir in map(Path, args.runs):
@@ -215,8 +215,9 @@ def bench_command(args: argparse.Namespace) -> None:
                 print(f"{name:<22} single-robot PettingZoo env: {rate:,.0f} steps/s")
         return
     if args.train:
-        from mademos import train_bench, train_config
+        from mademos import train_bench
         from mademos.config import parse_assignment
+        from mademos.training import train_config
 
         assignments = dict(parse_assignment(text) for text in args.set)
         sizes = args.num_envs or [train_config.RunnerConfig().num_envs]

@@ -14,7 +14,6 @@ from typing import Any, Literal
 import numpy as np
 import torch
 
-from mademos import checkpoint as checkpoints
 from mademos.algos.acceleration import torch_threads
 from mademos.algos.actors import CentralizedActor
 from mademos.algos.ppo import ActorCritic
@@ -23,9 +22,10 @@ from mademos.envs.locomotion import LocomotionEnv
 from mademos.envs.multiagent import BatchedMultiAgentEnv, merge_observations
 from mademos.envs.pettingzoo_env import MademosParallelEnv
 from mademos.errors import MademosError
-from mademos.policies import make_policy
-from mademos.train_config import TrainConfig, from_record
-from mademos.trainer import make_env
+from mademos.training import checkpoint as checkpoints
+from mademos.training.policies import make_actor_critic
+from mademos.training.train_config import TrainConfig, from_record
+from mademos.training.trainer import make_env
 
 View = Literal["agents", "robots"]
 # one step of a few robots is too small to share between threads, and a second thread waiting
@@ -176,7 +176,7 @@ def load_run(run_dir: str | Path, checkpoint: str = "last") -> LoadedRun:
         config = from_record(payload["config"], where=f"{path}")
 
     probe = make_env(config, 1)
-    actor_critic = make_policy(config, probe)
+    actor_critic = make_actor_critic(config, probe)
     observation_index = dict(probe.observation_index)
     probe.close()
     with checkpoints.reading(path):

@@ -17,9 +17,9 @@ from pathlib import Path
 
 import torch
 
-from mademos import train_config
 from mademos.bench import EnvStepper
-from mademos.trainer import Trainer
+from mademos.training import train_config
+from mademos.training.trainer import Trainer
 
 
 @dataclass

@@ -67,8 +67,8 @@ def finished_run(tmp_path_factory):
     """finished_run(algo) -> the directory of a finished one-iteration run of `algo` (demos,
     ppo or mappo) on quadruped_flat with 16 robots, trained once per test session. Read only:
     a test that changes a run copies it first."""
-    from mademos import train_config
-    from mademos.trainer import Trainer
+    from mademos.training import train_config
+    from mademos.training.trainer import Trainer
 
     runs: dict[str, Path] = {}
 

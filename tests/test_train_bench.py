@@ -6,9 +6,9 @@ import json
 
 import pytest
 
-from mademos import trainer
 from mademos.cli import main
 from mademos.train_bench import bench_training, format_table
+from mademos.training import trainer
 
 
 @pytest.fixture(autouse=True)

@@ -10,7 +10,6 @@ import math
 import pytest
 import torch
 
-from mademos import train_config
 from mademos.algos import ppo as ppo_module
 from mademos.algos.actors import CentralizedActor, DemosActor
 from mademos.algos.critic import Critic
@@ -24,7 +23,8 @@ from mademos.algos.ppo import (
     value_loss,
 )
 from mademos.algos.storage import RolloutStorage
-from mademos.trainer import Trainer
+from mademos.training import train_config
+from mademos.training.trainer import Trainer
 
 
 def test_surrogate_clips_the_ratio():
@@ -183,12 +183,12 @@ def tiny_update_setup(seed=0, actor=None, mean_shift=0.0):
 @pytest.mark.compile
 def test_compiled_update_matches_eager():
     results = []
-    for compile in (False, True):
+    for compiled in (False, True):
         policy, storage = tiny_update_setup()
-        ppo = PPO(policy, PPOConfig(epochs=2, minibatches=2), compile=compile)
+        ppo = PPO(policy, PPOConfig(epochs=2, minibatches=2), compiled=compiled)
         losses = ppo.update(storage, torch.Generator().manual_seed(0))
         results.append((losses, [p.detach().clone() for p in policy.parameters()]))
-        assert ppo.minibatch_losses.compiled is compile
+        assert ppo.minibatch_losses.compiled is compiled
     (eager_losses, eager_params), (compiled_losses, compiled_params) = results
     assert set(eager_losses) == set(compiled_losses)
     for name, value in eager_losses.items():
@@ -332,7 +332,7 @@ def record_steps(ppo, monkeypatch):
     step = ppo.optimizer.step
 
     def recording_step(*args, **kwargs):
-        grads = [p.grad for p in ppo.policy.parameters() if p.grad is not None]
+        grads = [p.grad for p in ppo.actor_critic.parameters() if p.grad is not None]
         norm = float(torch.linalg.vector_norm(torch.stack([g.norm() for g in grads])))
         steps.append((ppo.optimizer.param_groups[0]["lr"], norm))
         return step(*args, **kwargs)

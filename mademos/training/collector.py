@@ -23,8 +23,8 @@ from mademos.algos.demos import (
 from mademos.algos.ppo import ActorCritic, PPOConfig
 from mademos.algos.storage import RolloutStorage
 from mademos.envs.multiagent import BatchedMultiAgentEnv
-from mademos.plots import connection_column
-from mademos.policies import ActionSplitter
+from mademos.training.plots import connection_column
+from mademos.training.policies import ActionSplitter
 
 
 class EpisodeTracker:
@@ -115,17 +115,17 @@ class RolloutCollector:
     """Acts with `policy` in `env` and fills `storage`, one iteration at a time.
 
     Each step's whole policy pass (normalizer update, actor, sampling, the agents' shares,
-    DEMOS's strengths) is one function, compiled when `compile` is true: separately, its small
+    DEMOS's strengths) is one function, compiled when `compiled` is true: separately, its small
     ops cost more in dispatch than in arithmetic.
 
     Args:
         env: the multi-agent env.
-        policy: the actor-critic, on `device`.
+        actor_critic: the actor-critic, on `device`.
         storage: the rollout storage it fills.
         config: PPO hyperparameters (steps per env, gamma, lambda, the DEMOS p).
         device: where the networks run.
         bfloat16: matrix products in bfloat16.
-        compile: compile the step and the critic's pass over the rollout.
+        compiled: compile the step and the critic's pass over the rollout.
         threads: torch CPU threads while collecting (0: leave as it is).
 
     Attributes:
@@ -136,25 +136,25 @@ class RolloutCollector:
     def __init__(
         self,
         env: BatchedMultiAgentEnv,
-        policy: ActorCritic,
+        actor_critic: ActorCritic,
         storage: RolloutStorage,
         config: PPOConfig,
         device: torch.device,
         bfloat16: bool,
-        compile: bool,
+        compiled: bool,
         threads: int = 1,
     ):
-        self.env, self.policy, self.storage, self.config = env, policy, storage, config
+        self.env, self.actor_critic, self.storage, self.config = env, actor_critic, storage, config
         self.device, self.bfloat16, self.threads = device, bfloat16, threads
         self.splitter = ActionSplitter(env, device)
         self.episodes = EpisodeTracker(env.num_envs)
-        actor = policy.actor
+        actor = actor_critic.actor
         self.connection_meter = (
             ConnectionMeter(actor.branch_motors) if isinstance(actor, DemosActor) else None
         )
-        self.act = Compiled(self._act, compile)
+        self.act = Compiled(self._act, compiled)
         # compiled for the one pass over a whole rollout's states; other batches vary in size
-        self.rollout_values = Compiled(self.values, compile)
+        self.rollout_values = Compiled(self.values, compiled)
         self.obs: np.ndarray = np.empty(0)
 
     def reset(self, seed: int) -> None:
@@ -182,14 +182,16 @@ class RolloutCollector:
     def _act(self, obs: torch.Tensor, state: torch.Tensor, noise: torch.Tensor) -> PolicyStep:
         """The policy's step from raw observations [N, D], states [N, S] and standard normal
         noise [N, n]; folds the batch into the normalizers first."""
-        policy = self.policy
+        actor_critic = self.actor_critic
         with torch.no_grad():
-            policy.update_normalizers(obs, state)
-            obs_n, state_n = policy.normalize(obs, state)
+            actor_critic.update_normalizers(obs, state)
+            obs_n, state_n = actor_critic.normalize(obs, state)
             with network_precision(self.device, self.bfloat16):
-                agent_means = {a: m.float() for a, m in policy.actor.agent_means(obs_n).items()}
+                agent_means = {
+                    a: m.float() for a, m in actor_critic.actor.agent_means(obs_n).items()
+                }
             mean = self.splitter.combine(agent_means)
-            log_std = policy.actor.log_std
+            log_std = actor_critic.actor.log_std
             std = log_std.exp().expand_as(mean)
             action = mean + std * noise
             shares = self.splitter.shares(action, mean, agent_means)
@@ -247,12 +249,12 @@ class RolloutCollector:
     def values(self, states: torch.Tensor) -> torch.Tensor:
         """V(s) [B] (float32) from normalized privileged states [B, S]."""
         with torch.no_grad(), network_precision(self.device, self.bfloat16):
-            return self.policy.critic(states).float()
+            return self.actor_critic.critic(states).float()
 
     def _values_of_raw_states(self, states: np.ndarray) -> torch.Tensor:
         """V(s) [B] from privileged states [B, S] as the env gives them (not yet normalized)."""
         return self.values(
-            self.policy.state_normalizer(torch.as_tensor(states, device=self.device))
+            self.actor_critic.state_normalizer(torch.as_tensor(states, device=self.device))
         )
 
     def _timeout_values(
@@ -289,7 +291,7 @@ class RolloutCollector:
         """DEMOS, over the last rollout and the policy that collected it: C_ij
         (`strength/i->j`), C_ij / C_jj (`connection/i->j`, i != j) and, for motors on several
         branches, S_im (`motor_strength/i->m`)."""
-        meter, actor = self.connection_meter, self.policy.actor
+        meter, actor = self.connection_meter, self.actor_critic.actor
         if meter is None:
             return {}
         strength = meter.strength()

@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 import torch
 
-from mademos import train_config
-from mademos import trainer as trainer_module
 from mademos.algos.demos import connection_strength, motor_strength
-from mademos.collector import EpisodeTracker, gaussian_log_prob
-from mademos.plots import connection_column
-from mademos.trainer import Trainer
+from mademos.training import train_config
+from mademos.training import trainer as trainer_module
+from mademos.training.collector import EpisodeTracker, gaussian_log_prob
+from mademos.training.plots import connection_column
+from mademos.training.trainer import Trainer
 
 
 def make_trainer(run_dir, algo, iterations=1, **assignments):
@@ -47,7 +47,7 @@ def test_agent_actions_combine_into_the_stored_action(algo, tmp_path):
     np.testing.assert_allclose(
         trainer.env.actions.combine(shares, 16), step.actions.numpy(), rtol=1e-5, atol=1e-6
     )
-    assert float(trainer.policy.obs_normalizer.count) == 16  # the step saw the batch
+    assert float(trainer.actor_critic.obs_normalizer.count) == 16  # the step saw the batch
 
 
 @pytest.mark.compile
@@ -60,14 +60,14 @@ def test_compiled_rollout_step_matches_eager(tmp_path, monkeypatch):
     obs = torch.randn(16, trainer.env.layout.global_dim) * 2.0 + 1.0
     state = torch.randn(16, trainer.env.state_dim)
     noise = torch.randn(16, trainer.env.robot.num_motors)
-    normalizers = copy.deepcopy(trainer.policy.state_dict())
+    normalizers = copy.deepcopy(trainer.actor_critic.state_dict())
     eager = collector._act(obs, state, noise)
-    eager_normalizers = copy.deepcopy(trainer.policy.state_dict())
-    trainer.policy.load_state_dict(normalizers)
+    eager_normalizers = copy.deepcopy(trainer.actor_critic.state_dict())
+    trainer.actor_critic.load_state_dict(normalizers)
     compiled = collector.act(obs, state, noise)
     assert collector.act.compiled
     # the normalizer updates (count included) happen inside the compiled graph too
-    for name, value in trainer.policy.state_dict().items():
+    for name, value in trainer.actor_critic.state_dict().items():
         torch.testing.assert_close(value, eager_normalizers[name], msg=name)
     for field in ("obs", "states", "means", "actions", "log_probs", "strength"):
         torch.testing.assert_close(
@@ -83,7 +83,7 @@ def test_compiled_rollout_step_matches_eager(tmp_path, monkeypatch):
 def test_demos_connections_are_those_of_the_collecting_policy_on_the_rollout(tmp_path):
     trainer = make_trainer(tmp_path / "run", "demos", **{"runner.precision": "float32"})
     trainer.collector.collect()
-    actor, storage = trainer.policy.actor, trainer.storage
+    actor, storage = trainer.actor_critic.actor, trainer.storage
     with torch.no_grad():
         outputs = actor.branch_outputs(storage.obs.reshape(-1, storage.obs.shape[-1]))
     expected = connection_strength(outputs, actor.branch_motors).numpy()
@@ -120,7 +120,7 @@ def test_stored_values_are_the_critic_on_the_stored_states(tmp_path):
     trainer.close()
     states = trainer.storage.states
     with torch.no_grad():
-        expected = trainer.policy.critic(states.reshape(-1, states.shape[-1]))
+        expected = trainer.actor_critic.critic(states.reshape(-1, states.shape[-1]))
     torch.testing.assert_close(trainer.storage.values, expected.reshape(states.shape[:2]))
 
 
@@ -193,7 +193,7 @@ def test_episode_tracker_counts_each_ending_apart_and_restarts_the_sums():
 
 def test_the_policy_step_samples_around_the_actor_mean(tmp_path):
     trainer = make_trainer(tmp_path / "run", "demos", **{"runner.precision": "float32"})
-    collector, policy = trainer.collector, trainer.policy
+    collector, policy = trainer.collector, trainer.actor_critic
     trainer.close()
     torch.manual_seed(1)
     obs = torch.randn(16, trainer.env.layout.global_dim) * 2.0 + 1.0
@@ -223,7 +223,7 @@ def test_a_timeout_is_bootstrapped_with_the_critic_on_the_final_state(tmp_path, 
     """Robot 4 times out at step 5: its stored reward is r + gamma V(final state). Robot 3
     diverges and robot 5 falls at its time limit: theirs, like every other, is the raw r."""
     trainer = make_trainer(tmp_path / "run", "ppo", **{"runner.precision": "float32"})
-    env, step, policy = trainer.env, trainer.env.step, trainer.policy
+    env, step, policy = trainer.env, trainer.env.step, trainer.actor_critic
     agent = env.agents[0]
     raw_rewards, dones, final_values = [], [], []
 
@@ -299,7 +299,7 @@ def test_demos_connections_over_overlapping_branches(tmp_path):
         tmp_path / "run", "demos", **{"runner.precision": "float32", "env.branches": branches}
     )
     trainer.collector.collect()
-    actor, storage = trainer.policy.actor, trainer.storage
+    actor, storage = trainer.actor_critic.actor, trainer.storage
     with torch.no_grad():
         outputs = actor.branch_outputs(storage.obs.reshape(-1, storage.obs.shape[-1]))
     strength = connection_strength(outputs, actor.branch_motors, trainer.config.ppo.demos_p)

@@ -9,12 +9,12 @@ import signal
 import pytest
 import torch
 
-from mademos import train_config
-from mademos.checkpoint import load
 from mademos.cli import main
-from mademos.collector import RolloutCollector
-from mademos.stop_signals import StopRequest
-from mademos.trainer import Trainer
+from mademos.training import train_config
+from mademos.training.checkpoint import load
+from mademos.training.collector import RolloutCollector
+from mademos.training.stop_signals import StopRequest
+from mademos.training.trainer import Trainer
 
 TIMING = {"steps_per_s", "collect_s", "update_s"}
 # 0.3 s episodes: every robot's episode ends in every iteration (24 steps of 0.02 s), so

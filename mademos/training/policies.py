@@ -14,7 +14,7 @@ from mademos.algos.actors import Actor, CentralizedActor, DemosActor, LocalActor
 from mademos.algos.critic import Critic
 from mademos.algos.ppo import ActorCritic
 from mademos.envs.multiagent import BatchedMultiAgentEnv
-from mademos.train_config import TrainConfig
+from mademos.training.train_config import TrainConfig
 
 ACTION_MODES = {"ppo": "global", "demos": "global", "mappo": "local"}
 
@@ -30,7 +30,7 @@ def make_actor(config: TrainConfig, env: BatchedMultiAgentEnv) -> Actor:
     return actor_class(obs_index, motors, env.layout.global_dim, robot.num_motors, hidden, std)
 
 
-def make_policy(config: TrainConfig, env: BatchedMultiAgentEnv) -> ActorCritic:
+def make_actor_critic(config: TrainConfig, env: BatchedMultiAgentEnv) -> ActorCritic:
     """The actor of `config.algo`, the shared critic and the normalizers, for this env."""
     actor = make_actor(config, env)
     critic = Critic(env.state_dim, config.critic_hidden)

@@ -8,10 +8,8 @@ import csv
 from collections.abc import Sequence
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+# Figures are drawn with matplotlib's object API (Figure, savefig) and no pyplot: importing
+# this module neither imports matplotlib nor switches a backend, and no window ever opens.
 
 
 def read_metrics(path: Path) -> dict[str, list[float]]:
@@ -30,7 +28,10 @@ def connection_column(source: str, target: str) -> str:
 
 def learning_curve(runs: dict[str, dict[str, list[float]]], path: Path, title: str = "") -> None:
     """Mean episode return and forward velocity against env steps, one line per run."""
-    figure, (ret, vel) = plt.subplots(1, 2, figsize=(11, 4), layout="constrained")
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=(11, 4), layout="constrained")
+    ret, vel = figure.subplots(1, 2)
     for label, metrics in runs.items():
         ret.plot(metrics["env_steps"], metrics["episode_return"], label=label)
         vel.plot(metrics["env_steps"], metrics["forward_velocity"], label=label)
@@ -43,7 +44,6 @@ def learning_curve(runs: dict[str, dict[str, list[float]]], path: Path, title: s
         axis.grid(alpha=0.3)
         axis.legend()
     figure.savefig(path, dpi=110)
-    plt.close(figure)
 
 
 def connection_grid(
@@ -51,9 +51,10 @@ def connection_grid(
 ) -> None:
     """Grid of C_ij / C_jj over env steps; diagonal panels are 1 by definition and left empty."""
     n = len(branches)
-    figure, axes = plt.subplots(
-        n, n, figsize=(2.6 * n, 2.2 * n), sharex=True, squeeze=False, layout="constrained"
-    )
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=(2.6 * n, 2.2 * n), layout="constrained")
+    axes = figure.subplots(n, n, sharex=True, squeeze=False)
     steps = metrics["env_steps"]
     for i, source in enumerate(branches):
         for j, target in enumerate(branches):
@@ -69,4 +70,3 @@ def connection_grid(
             axis.tick_params(labelsize=7)
     figure.suptitle(f"relative connection strength C_ij / C_jj (threshold {threshold})")
     figure.savefig(path, dpi=110)
-    plt.close(figure)

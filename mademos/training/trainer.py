@@ -17,22 +17,22 @@ import torch
 import yaml
 from tqdm import tqdm
 
-from mademos import checkpoint
 from mademos.algos.acceleration import use_bfloat16
 from mademos.algos.actors import DemosActor
 from mademos.algos.ppo import PPO
 from mademos.algos.storage import RolloutStorage
-from mademos.collector import RolloutCollector
 from mademos.config import build, merge, to_dict
 from mademos.envs.config import EnvConfig
 from mademos.envs.locomotion import LocomotionEnv
 from mademos.envs.multiagent import BatchedMultiAgentEnv
 from mademos.errors import ConfigError, MademosError
-from mademos.loggers import CsvLogger, WandbLogger
-from mademos.plots import connection_grid, learning_curve, read_metrics
-from mademos.policies import ACTION_MODES, make_policy
-from mademos.stop_signals import StopRequest
-from mademos.train_config import COMPILE_MIN_ITERATIONS, RunRecord, TrainConfig
+from mademos.training import checkpoint
+from mademos.training.collector import RolloutCollector
+from mademos.training.loggers import CsvLogger, WandbLogger
+from mademos.training.plots import connection_grid, learning_curve, read_metrics
+from mademos.training.policies import ACTION_MODES, make_actor_critic
+from mademos.training.stop_signals import StopRequest
+from mademos.training.train_config import COMPILE_MIN_ITERATIONS, RunRecord, TrainConfig
 
 
 def pick_device(name: str) -> torch.device:
@@ -81,13 +81,13 @@ class Trainer:
         torch.manual_seed(r.seed)
         self.device = pick_device(r.device)
         self.env = make_env(config)
-        self.policy = make_policy(config, self.env).to(self.device)
+        self.actor_critic = make_actor_critic(config, self.env).to(self.device)
         steps = config.ppo.steps_per_env
         self.batch_steps = steps * r.num_envs
         self.iterations = -(-r.total_steps // self.batch_steps)
         self.bfloat16 = use_bfloat16(r.precision, self.device)
-        compile = r.compile and self.iterations >= COMPILE_MIN_ITERATIONS
-        self.ppo = PPO(self.policy, config.ppo, self.bfloat16, compile)
+        compiled = r.compile and self.iterations >= COMPILE_MIN_ITERATIONS
+        self.ppo = PPO(self.actor_critic, config.ppo, self.bfloat16, compiled)
         self.generator = torch.Generator().manual_seed(r.seed)
         self.storage = RolloutStorage(
             steps,
@@ -99,12 +99,12 @@ class Trainer:
         )
         self.collector = RolloutCollector(
             self.env,
-            self.policy,
+            self.actor_critic,
             self.storage,
             config.ppo,
             self.device,
             self.bfloat16,
-            compile,
+            compiled,
             r.rollout_threads,
         )
         self.iteration = 0
@@ -221,10 +221,10 @@ class Trainer:
             "iteration": self.iteration,
             "env_steps": self.iteration * self.batch_steps,
             "config": to_dict(self.config),
-            "policy": self.policy.state_dict(),
+            "policy": self.actor_critic.state_dict(),
             "optimizer": self.ppo.optimizer.state_dict(),
             "learning_rate": self.ppo.learning_rate,
-            "env": self.env.state_dict(),
+            "env": self.env.env.state_dict(),
             "obs": self.collector.obs,
             "episodes": {
                 "returns": self.collector.episodes.returns,
@@ -246,10 +246,10 @@ class Trainer:
 
     def _restore(self, payload: dict[str, Any], path: Path) -> None:
         with checkpoint.reading(path):
-            self.policy.load_state_dict(payload["policy"])
+            self.actor_critic.load_state_dict(payload["policy"])
             self.ppo.optimizer.load_state_dict(payload["optimizer"])
             self.ppo.learning_rate = payload["learning_rate"]
-            self.env.load_state_dict(payload["env"])
+            self.env.env.load_state_dict(payload["env"])
             self.collector.obs = payload["obs"]
             self.collector.episodes.returns[:] = payload["episodes"]["returns"]
             self.collector.episodes.lengths[:] = payload["episodes"]["lengths"]
@@ -267,10 +267,10 @@ class Trainer:
         plots.mkdir(exist_ok=True)
         label = f"{self.config.algo} on {self.config.env_name}"
         learning_curve({label: metrics}, plots / "learning_curve.png", title=label)
-        if isinstance(self.policy.actor, DemosActor):
+        if isinstance(self.actor_critic.actor, DemosActor):
             connection_grid(
                 metrics,
-                self.policy.actor.agents,
+                self.actor_critic.actor.agents,
                 plots / "connection_strength.png",
                 self.config.connection_threshold,
             )

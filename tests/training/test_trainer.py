@@ -11,15 +11,16 @@ import numpy as np
 import pytest
 import torch
 
-from mademos import ConfigError, MademosError, train_config
+from mademos import ConfigError, MademosError
 from mademos.algos.acceleration import network_precision
-from mademos.checkpoint import load, save_atomic
 from mademos.cli import main
 from mademos.config import build, load_yaml
 from mademos.envs.locomotion import LocomotionEnv
 from mademos.run import evaluate, load_run
-from mademos.train_config import COMPILE_MIN_ITERATIONS
-from mademos.trainer import Trainer, pick_device
+from mademos.training import train_config
+from mademos.training.checkpoint import load, save_atomic
+from mademos.training.train_config import COMPILE_MIN_ITERATIONS
+from mademos.training.trainer import Trainer, pick_device
 from tests.conftest import FLOAT32
 
 EASY = {"env.episode_length_s": 5.0}
@@ -144,7 +145,7 @@ def test_resume_gives_the_same_next_iteration(tmp_path):
     first.save()
     shutil.copytree(run, tmp_path / "stopped")
     expected = first.run_iteration()
-    expected_params = [p.detach().clone() for p in first.policy.parameters()]
+    expected_params = [p.detach().clone() for p in first.actor_critic.parameters()]
     first.close()
 
     resumed = Trainer(cfg, tmp_path / "stopped", resume=True)
@@ -152,7 +153,7 @@ def test_resume_gives_the_same_next_iteration(tmp_path):
     got = resumed.run_iteration()
     for key in expected.keys() - TIMING:
         assert got[key] == pytest.approx(expected[key], nan_ok=True), key
-    for a, b in zip(expected_params, resumed.policy.parameters(), strict=True):
+    for a, b in zip(expected_params, resumed.actor_critic.parameters(), strict=True):
         assert torch.equal(a, b)
     resumed.close()
 
@@ -184,9 +185,9 @@ def test_load_run_gives_the_trained_actor_and_honours_each_mask_entry(tmp_path):
     env.close()
     merged = torch.as_tensor(obs)
     with torch.no_grad():
-        normalized = trainer.policy.obs_normalizer(merged)
-        expected = trainer.policy.actor(normalized).numpy()
-        outputs = trainer.policy.actor.branch_outputs(normalized).numpy()  # [3, branches, 12]
+        normalized = trainer.actor_critic.obs_normalizer(merged)
+        expected = trainer.actor_critic.actor(normalized).numpy()
+        outputs = trainer.actor_critic.actor.branch_outputs(normalized).numpy()  # [3, branches, 12]
     actions = loaded.policy(obs)
     np.testing.assert_allclose(actions, expected, rtol=1e-6, atol=1e-6)
     loaded.actor_critic.actor.mask[1, 5] = 0.0  # cut branch 1's output to motor 5
@@ -441,7 +442,7 @@ def test_same_seed_same_run_bit_for_bit(tmp_path):
         )
     assert results[0] == results[1]
     assert all(float(row["episodes"]) > 0 for row in results[0])
-    a, b = (t.policy.state_dict() for t in trainers)
+    a, b = (t.actor_critic.state_dict() for t in trainers)
     assert all(torch.equal(a[name], b[name]) for name in a)
     for key, value in trainers[0].env.env.state_dict().items():
         np.testing.assert_array_equal(value, trainers[1].env.env.state_dict()[key], err_msg=key)
@@ -585,15 +586,16 @@ def test_bfloat16_networks_train_with_float32_losses(algo, tmp_path):
     trainer = Trainer(
         config(algo, iterations=2, **{"runner.precision": "bfloat16"}), tmp_path / "run"
     )
-    before = [p.detach().clone() for p in trainer.policy.parameters()]
+    before = [p.detach().clone() for p in trainer.actor_critic.parameters()]
     rows_ = [trainer.run_iteration() for _ in range(2)]
     trainer.close()
     assert trainer.bfloat16
     assert all(np.isfinite(r["loss/surrogate"]) and np.isfinite(r["loss/value"]) for r in rows_)
-    assert all(p.dtype == torch.float32 for p in trainer.policy.parameters())
+    assert all(p.dtype == torch.float32 for p in trainer.actor_critic.parameters())
     assert trainer.storage.means.dtype == trainer.storage.values.dtype == torch.float32
     assert any(
-        not torch.equal(a, b) for a, b in zip(before, trainer.policy.parameters(), strict=True)
+        not torch.equal(a, b)
+        for a, b in zip(before, trainer.actor_critic.parameters(), strict=True)
     )
 
 
@@ -605,11 +607,11 @@ def test_bfloat16_losses_and_gradients_are_close_to_float32(algo, tmp_path):
     batch = next(trainer.storage.minibatches(4, 1, torch.Generator().manual_seed(0)))
     results = {}
     for bfloat16 in (False, True):
-        trainer.policy.zero_grad(set_to_none=True)
+        trainer.actor_critic.zero_grad(set_to_none=True)
         with network_precision(trainer.device, bfloat16):
             terms = trainer.ppo.losses(batch)
         trainer.ppo.total_loss(terms).backward()
-        grads = torch.cat([p.grad.flatten() for p in trainer.policy.parameters()])
+        grads = torch.cat([p.grad.flatten() for p in trainer.actor_critic.parameters()])
         results[bfloat16] = ({k: float(v) for k, v in terms.items()}, grads)
     (exact, exact_grads), (low, low_grads) = results[False], results[True]
     for name, value in exact.items():

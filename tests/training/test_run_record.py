@@ -7,12 +7,12 @@ import shutil
 import pytest
 import yaml
 
-from mademos import train_config
 from mademos.cli import main
 from mademos.config import load_yaml
 from mademos.envs import registry
 from mademos.envs.config import RewardConfig
 from mademos.run import load_run
+from mademos.training import train_config
 
 QUICK = ["--num-envs", "4", "--steps", "96", "--set", "runner.progress=false"]
 
