@@ -1,4 +1,4 @@
-"""The slow tier (`pytest -m slow`, about 13 minutes on 2 cores; CI runs it after the suite):
+"""The slow tier (`pytest -m slow`, about 15 minutes on 2 cores; CI runs it after the suite):
 the paper-sized learning checks. Each trains with the defaults (compiled, `auto` precision) at
 a budget where docs/BENCHMARKS.md measured walking, then judges the policy by the independent
 walking measure of `mademos eval`: mean forward velocity while upright over a whole 20 s
