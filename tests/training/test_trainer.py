@@ -612,7 +612,7 @@ def test_bfloat16_losses_and_gradients_are_close_to_float32(algo, tmp_path):
             terms = trainer.ppo.losses(batch)
         trainer.ppo.total_loss(terms).backward()
         grads = torch.cat([p.grad.flatten() for p in trainer.actor_critic.parameters()])
-        results[bfloat16] = ({k: float(v) for k, v in terms.items()}, grads)
+        results[bfloat16] = ({k: float(v.detach()) for k, v in terms.items()}, grads)
     (exact, exact_grads), (low, low_grads) = results[False], results[True]
     for name, value in exact.items():
         assert low[name] == pytest.approx(value, rel=0.05, abs=2e-3), name
