@@ -27,7 +27,7 @@ class _CompiledELU(torch.autograd.Function):
 
 def elu(x: torch.Tensor) -> torch.Tensor:
     """ELU (alpha 1). Eager mode uses PyTorch's kernel; under torch.compile the fused form
-    above, which made compiled updates 20-30% faster on CPU (docs/BENCHMARKS.md). In eager
+    above, which made compiled updates faster on CPU (docs/BENCHMARKS.md has the figures). In eager
     mode that form is slower: each of its ops is a separate pass over memory."""
     if torch.compiler.is_compiling():
         return _CompiledELU.apply(x)
@@ -105,7 +105,7 @@ class GroupedMLP(nn.Module):
                 # is fast, though its forward first copies the broadcast bias into the output
                 x = torch.baddbmm(bias, x, weight)
             else:
-                # acting: compiled, the bias add fuses into the activation (5% off the step)
+                # acting: compiled, the bias add fuses into the activation (docs/BENCHMARKS.md)
                 x = torch.bmm(x, weight) + bias
             if k < last:
                 x = elu(x)

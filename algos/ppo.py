@@ -153,7 +153,7 @@ class PPO:
         self.actor_critic, self.config, self.bfloat16 = actor_critic, config, bfloat16
         self.device = next(actor_critic.parameters()).device
         self.learning_rate = config.learning_rate
-        # the fused kernel: one pass over all parameters, 3x faster than foreach on CPU
+        # the fused kernel: one pass over all parameters, cheaper than foreach (docs/BENCHMARKS.md)
         self.optimizer = torch.optim.AdamW(
             actor_critic.parameters(),
             lr=config.learning_rate,

@@ -107,5 +107,5 @@ class RolloutStorage:
             order = torch.randperm(total, generator=generator).to(self.obs.device)
             for k in range(count):
                 index = order[k * size : (k + 1) * size]
-                # index_select copies whole rows: 4x faster than advanced indexing on CPU
+                # index_select copies whole rows: cheaper than advanced indexing (BENCHMARKS.md)
                 yield {name: tensor.index_select(0, index) for name, tensor in flat.items()}

@@ -47,7 +47,7 @@ class RunnerConfig:
         rollout_threads: CPU threads for the networks while collecting (0: as
             `torch_threads`). One step of a few hundred robots is too small to share between
             threads, and on a small CPU a second torch thread waiting for work holds a core
-            that MuJoCo's threads need; 1 made collection 5-9% faster on 2 cores.
+            that MuJoCo's threads need (docs/BENCHMARKS.md measures it).
         precision: the networks' matrix products: `float32`, `bfloat16` (parameters, losses
             and the optimizer stay float32) or `auto`: bfloat16 where the hardware has it (a
             GPU with bfloat16, a CPU with AMX or AVX512-BF16), float32 elsewhere.
