@@ -55,31 +55,32 @@ def parse_xml(path: Path) -> etree._Element:
     return root
 
 
+def _unique_names(path: Path, elements: list[etree._Element], tag: str) -> dict[str, None]:
+    """The elements' names in document order (an ordered set); a missing or repeated name is
+    a UrdfError."""
+    names: dict[str, None] = {}
+    for element in elements:
+        name = element.get("name")
+        if not name:
+            raise UrdfError(path, f"<{tag}> on line {element.sourceline} has no name")
+        if name in names:
+            raise UrdfError(path, f"{tag} '{name}' is defined twice")
+        names[name] = None
+    return names
+
+
 def check_structure(path: Path, root: etree._Element) -> None:
     """Checks names, joint types, parent/child links and that links form one tree.
 
     Only the robot's own `<joint>` children are joints (a `<transmission>` names joints too).
     Linear in the number of links.
     """
-    links: dict[str, None] = {}  # ordered set: roots are reported in document order
-    for link in root.findall("link"):
-        name = link.get("name")
-        if not name:
-            raise UrdfError(path, f"<link> on line {link.sourceline} has no name")
-        if name in links:
-            raise UrdfError(path, f"link '{name}' is defined twice")
-        links[name] = None
+    links = _unique_names(path, root.findall("link"), "link")
     if not links:
         raise UrdfError(path, "defines no <link>")
     parent_of: dict[str, tuple[str, str]] = {}  # child link -> (joint, parent link)
-    joint_names: set[str] = set()
-    for joint in root.findall("joint"):
-        name = joint.get("name")
-        if not name:
-            raise UrdfError(path, f"<joint> on line {joint.sourceline} has no name")
-        if name in joint_names:
-            raise UrdfError(path, f"joint '{name}' is defined twice")
-        joint_names.add(name)
+    joints = root.findall("joint")
+    for name, joint in zip(_unique_names(path, joints, "joint"), joints, strict=True):
         if joint.get("type") not in JOINT_TYPES:
             raise UrdfError(path, f"joint '{name}' has unknown type '{joint.get('type')}'")
         ends = {}
