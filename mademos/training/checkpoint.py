@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import contextlib
-import os
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -13,6 +12,7 @@ import numpy as np
 import torch
 
 from mademos.errors import MademosError
+from mademos.training.atomic import atomic_open
 
 NUMPY_TAG = "__numpy__"
 
@@ -43,13 +43,8 @@ def from_saveable(obj: Any) -> Any:
 
 def save_atomic(payload: dict[str, Any], path: Path) -> None:
     """Writes `payload` to `path` through a temporary file in the same folder and a rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "wb") as handle:
+    with atomic_open(path, "wb") as handle:
         torch.save(to_saveable(payload), handle)
-        handle.flush()
-        os.fsync(handle.fileno())
-    os.replace(tmp, path)
 
 
 def load(path: Path) -> dict[str, Any]:

@@ -12,6 +12,8 @@ import warnings
 from pathlib import Path
 from typing import Any
 
+from mademos.training.atomic import atomic_open
+
 
 class CsvLogger:
     """metrics.csv: one row per iteration, columns fixed by the first row (resumes append)."""
@@ -38,15 +40,10 @@ class CsvLogger:
         with open(self.path, newline="") as handle:
             rows = list(csv.DictReader(handle))
         kept = [r for r in rows if int(float(r["iteration"])) <= iteration]
-        # through a temporary file and a rename: a kill midway leaves the old file whole
-        tmp = self.path.with_name(f".{self.path.name}.tmp")
-        with open(tmp, "w", newline="") as handle:
+        with atomic_open(self.path, newline="") as handle:
             writer = csv.DictWriter(handle, fieldnames=self.columns)
             writer.writeheader()
             writer.writerows(kept)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, self.path)
 
 
 def _format(value: Any) -> str:

@@ -27,6 +27,7 @@ from mademos.envs.locomotion import LocomotionEnv
 from mademos.envs.multiagent import BatchedMultiAgentEnv
 from mademos.errors import ConfigError, MademosError
 from mademos.training import checkpoint
+from mademos.training.atomic import atomic_open
 from mademos.training.collector import RolloutCollector
 from mademos.training.loggers import CsvLogger, WandbLogger
 from mademos.training.plots import connection_grid, learning_curve, read_metrics
@@ -141,10 +142,8 @@ class Trainer:
 
     def _write_record(self) -> None:
         """config.yaml: the whole resolved config, written through a temporary file."""
-        path = self.run_dir / "config.yaml"
-        tmp = path.with_name(f".{path.name}.tmp")
-        tmp.write_text(yaml.safe_dump(to_dict(self.config), sort_keys=False))
-        tmp.replace(path)
+        with atomic_open(self.run_dir / "config.yaml") as handle:
+            handle.write(yaml.safe_dump(to_dict(self.config), sort_keys=False))
 
     # -- the loop ------------------------------------------------------------------------------
 
