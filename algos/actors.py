@@ -80,17 +80,27 @@ class BranchNetworks(nn.Module):
 
 class CentralizedActor(Actor):
     """One MLP [512, 256, 128] ELU on the global observation. In the multi-agent env's global
-    mode each agent carries an equal share of the action."""
+    mode each agent carries an equal share of the action.
+
+    Args:
+        obs_index: agent -> indices of its local observation (only the agents' names are
+            used: the network sees the whole observation).
+        branch_motor_index: agent -> its branch's motors (unused; every actor takes the same
+            arguments).
+        obs_dim: D, the global observation size.
+        num_motors: n.
+    """
 
     def __init__(
         self,
+        obs_index: Mapping[str, Sequence[int]],
+        branch_motor_index: Mapping[str, Sequence[int]],
         obs_dim: int,
-        agents: Sequence[str],
         num_motors: int,
         hidden: Sequence[int] = (512, 256, 128),
         init_std: float = 1.0,
     ):
-        super().__init__(agents, num_motors, init_std)
+        super().__init__(list(obs_index), num_motors, init_std)
         self.net = mlp(obs_dim, hidden, num_motors, output_gain=0.01)
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:

@@ -1,12 +1,22 @@
 """DEMOS: the decentralization objective and connection strengths (paper, Methods).
 
+What DEMOS adds to PPO is here and in `actors.DemosActor`; its entry in `registry.py` joins
+them to the trainer.
+
 Shapes: B samples, b branches, n motors. `outputs` are the branch policies' outputs
 pi_i(o_i) [B, b, n]; `membership` is [b, n] with 1 where motor m belongs to branch i.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import torch
+
+if TYPE_CHECKING:
+    from mademos.algos.actors import DemosActor
+    from mademos.algos.ppo import PPOConfig
 
 EPS = 1e-8  # keeps the gradient of the p-norm finite at zero
 
@@ -24,6 +34,15 @@ def decentralization_loss(
     outputs (on-branch outputs are multiplied by zero)."""
     off_branch = outputs * (1.0 - membership)
     return lp_norm(off_branch, p, dim=2).sum(dim=1).mean()
+
+
+def decentralization_term(
+    actor: DemosActor, obs: torch.Tensor, config: PPOConfig
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """DEMOS's extra PPO term: the action mean [B, n] and J_de (scalar) from one pass of the
+    branch policies over normalized observations [B, D]."""
+    outputs = actor.branch_outputs(obs).float()
+    return outputs.sum(dim=1), decentralization_loss(outputs, actor.branch_motors, config.demos_p)
 
 
 def connection_strength(
@@ -45,6 +64,11 @@ def motor_strength(outputs: torch.Tensor) -> torch.Tensor:
     return outputs.abs().mean(dim=0)
 
 
+def connection_column(source: str, target: str) -> str:
+    """The metrics column of C_ij / C_jj for branches i = `source`, j = `target`."""
+    return f"connection/{source}->{target}"
+
+
 class ConnectionMeter:
     """C [b, b] and S [b, n] over a whole rollout, accumulated step by step from the outputs
     that chose the actions, so measuring them costs no extra pass through the networks.
@@ -54,11 +78,17 @@ class ConnectionMeter:
 
     Args:
         membership: [b, n] 1 where motor m belongs to branch i.
+        p: the p of the L-p norms.
     """
 
-    def __init__(self, membership: torch.Tensor):
-        self.membership = membership
+    def __init__(self, membership: torch.Tensor, p: float = 2.0):
+        self.membership, self.p = membership, p
         self.reset()
+
+    def measure(self, outputs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """One step's (C [b, b], S [b, n]) from its outputs [B, b, n], for `add`; a pure
+        function of its input, so that it can run inside a compiled policy step."""
+        return connection_strength(outputs, self.membership, self.p), motor_strength(outputs)
 
     def reset(self) -> None:
         branches = self.membership.shape[0]
@@ -79,3 +109,34 @@ class ConnectionMeter:
     def motor(self) -> torch.Tensor:
         """S [b, n] over everything added since the last reset."""
         return self.motor_sum / max(self.count, 1)
+
+    def row(self, agents: Sequence[str], motors: Sequence[str]) -> dict[str, float]:
+        """The metrics of everything added since the last reset: C_ij (`strength/i->j`),
+        C_ij / C_jj (`connection/i->j`, i != j) and, for motors on several branches, S_im
+        (`motor_strength/i->m`). `agents` name the b branches and `motors` the n motors."""
+        strength = self.strength()
+        relative = relative_strength(strength).cpu().numpy()
+        motor = self.motor().cpu().numpy()
+        strength = strength.cpu().numpy()
+        shared = (self.membership.sum(dim=0) > 1).nonzero().flatten().tolist()
+        row = {
+            f"strength/{a}->{b}": float(strength[i, j])
+            for i, a in enumerate(agents)
+            for j, b in enumerate(agents)
+        }
+        row.update(
+            {
+                connection_column(a, b): float(relative[i, j])
+                for i, a in enumerate(agents)
+                for j, b in enumerate(agents)
+                if i != j
+            }
+        )
+        row.update(
+            {
+                f"motor_strength/{a}->{motors[m]}": float(motor[i, m])
+                for i, a in enumerate(agents)
+                for m in shared
+            }
+        )
+        return row

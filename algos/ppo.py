@@ -5,15 +5,15 @@ Shapes: B samples in a minibatch, n motors.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import torch
 from torch import nn
 
 from mademos.algos.acceleration import Compiled, network_precision
-from mademos.algos.actors import Actor, DemosActor
+from mademos.algos.actors import Actor
 from mademos.algos.critic import Critic
-from mademos.algos.demos import decentralization_loss
 from mademos.algos.normalizer import RunningNormalizer
 from mademos.algos.storage import RolloutStorage
 
@@ -66,6 +66,23 @@ class PPOConfig:
             raise ValueError("clip, max_grad_norm and init_std must be positive")
         if self.demos_lambda < 0 or self.demos_p < 1:
             raise ValueError("demos_lambda must be >= 0 and demos_p >= 1")
+
+
+@dataclass(frozen=True)
+class ExtraLoss:
+    """A term an algorithm adds to PPO's loss as `weight(config) * term`; a weight of 0
+    switches it off (the term is then neither computed nor logged).
+
+    Attributes:
+        name: the term's name, logged as `loss/<name>`.
+        weight: reads the term's weight from the PPO config.
+        mean_and_term: (actor, normalized observations [B, D], PPO config) -> (action mean
+            [B, n], the term as a scalar), both from one pass through the actor.
+    """
+
+    name: str
+    weight: Callable[[PPOConfig], float]
+    mean_and_term: Callable[[Actor, torch.Tensor, PPOConfig], tuple[torch.Tensor, torch.Tensor]]
 
 
 def surrogate_loss(
@@ -133,11 +150,13 @@ class ActorCritic(nn.Module):
 
 
 class PPO:
-    """The update: clipped surrogate + value loss - entropy bonus (+ lambda J_de for DEMOS).
+    """The update: clipped surrogate + value loss - entropy bonus (+ the algorithm's extra
+    term: lambda J_de for DEMOS).
 
     Args:
         actor_critic: the actor-critic being trained, already on its device.
         config: hyperparameters.
+        extra_loss: the algorithm's extra term (its registry entry's), or None.
         bfloat16: run the networks' matrix products in bfloat16 (parameters, losses and the
             optimizer stay float32).
         compiled: compute the losses (and their backward) with torch.compile.
@@ -147,10 +166,12 @@ class PPO:
         self,
         actor_critic: ActorCritic,
         config: PPOConfig,
+        extra_loss: ExtraLoss | None = None,
         bfloat16: bool = False,
         compiled: bool = False,
     ):
         self.actor_critic, self.config, self.bfloat16 = actor_critic, config, bfloat16
+        self.extra_loss = extra_loss if extra_loss and extra_loss.weight(config) > 0 else None
         self.device = next(actor_critic.parameters()).device
         self.learning_rate = config.learning_rate
         # the fused kernel: one pass over all parameters, cheaper than foreach (docs/BENCHMARKS.md)
@@ -168,10 +189,11 @@ class PPO:
 
     def losses(self, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
         """Every loss term of one minibatch (normalized obs and states) as scalars."""
-        c, actor = self.config, self.actor_critic.actor
-        demos = isinstance(actor, DemosActor) and c.demos_lambda > 0
-        outputs = actor.branch_outputs(batch["obs"]).float() if demos else None
-        mean = outputs.sum(dim=1) if outputs is not None else actor(batch["obs"]).float()
+        c, actor, extra = self.config, self.actor_critic.actor, self.extra_loss
+        if extra is not None:
+            mean, extra_term = extra.mean_and_term(actor, batch["obs"], c)
+        else:
+            mean = actor(batch["obs"]).float()
         std = actor.log_std.exp().expand_as(mean)
         distribution = torch.distributions.Normal(mean, std)
         log_probs = distribution.log_prob(batch["actions"]).sum(dim=-1)
@@ -189,10 +211,8 @@ class PPO:
         }
         with torch.no_grad():
             terms["kl"] = gaussian_kl(batch["means"], batch["stds"], mean, std)
-        if outputs is not None:
-            terms["decentralization"] = decentralization_loss(
-                outputs, actor.branch_motors, c.demos_p
-            )
+        if extra is not None:
+            terms[extra.name] = extra_term
         return terms
 
     def total_loss(self, terms: dict[str, torch.Tensor]) -> torch.Tensor:
@@ -200,8 +220,8 @@ class PPO:
         loss = (
             terms["surrogate"] + c.value_coef * terms["value"] - c.entropy_coef * terms["entropy"]
         )
-        if "decentralization" in terms:
-            loss = loss + c.demos_lambda * terms["decentralization"]
+        if self.extra_loss is not None:
+            loss = loss + self.extra_loss.weight(c) * terms[self.extra_loss.name]
         return loss
 
     def update(self, storage: RolloutStorage, generator: torch.Generator) -> dict[str, float]:

@@ -49,3 +49,10 @@ class Curriculum:
         solved = levels > self.max_level
         levels[solved] = self.rng.integers(0, self.max_level + 1, size=int(solved.sum()))
         self.levels[ids] = np.clip(levels, 0, self.max_level)
+
+    def state_dict(self) -> dict[str, np.ndarray]:
+        """The robots' levels (the tile types are fixed, the generator is the env's)."""
+        return {"levels": self.levels.copy()}
+
+    def load_state_dict(self, state: dict[str, np.ndarray]) -> None:
+        self.levels[:] = state["levels"]

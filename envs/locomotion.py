@@ -1,33 +1,78 @@
 """`LocomotionEnv`: N robots walking on a plane or terrain, with Gymnasium vector-env semantics.
 
 `reset(seed)` -> (obs [N, D], info); `step(actions [N, n])` -> (obs, reward [N],
-terminated [N], truncated [N], info). A robot whose episode ends is reset in the same step; its
-last observation and privileged state are in `info["final_obs"]` / `info["final_state"]` (rows
-of finished robots), so timeouts can be bootstrapped. Observations, rewards and terminations
-are numpy, vectorized over robots; physics runs in C threads (`BatchedSim`).
+terminated [N], truncated [N], info: `StepInfo`). A robot whose episode ends is reset in the
+same step; its last observation and privileged state are in `info["final_obs"]` /
+`info["final_state"]` (rows of finished robots), so timeouts can be bootstrapped. Observations,
+rewards and terminations are numpy, vectorized over robots; physics runs in C threads
+(`BatchedSim`).
+
+The env is composed of parts, each with its own state: `Kinematics` (reading the base and
+joints), `Commands`, `Randomization`, `Malfunctions`, the terrain `Curriculum`; the env's own
+is the episode bookkeeping (`EpisodeState`). Its `state_dict` is theirs together.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
 
-from mademos.envs.builder import STUCK_PREFIX, TORQUE_PREFIX, add_plane, build_model
+from mademos.envs.builder import TORQUE_PREFIX, add_plane, build_model
+from mademos.envs.commands import Commands
 from mademos.envs.config import EnvConfig
 from mademos.envs.curriculum import Curriculum
 from mademos.envs.gait import ReferenceGait
+from mademos.envs.kinematics import ALL, Index, Kinematics, projected_gravity
+from mademos.envs.malfunctions import Malfunctions
 from mademos.envs.observations import ObservationLayout, privileged_dim
+from mademos.envs.randomization import Randomization
 from mademos.envs.rewards import Rewards, StepQuantities
 from mademos.envs.sim import BatchedSim
+from mademos.envs.step_info import StepInfo
 from mademos.envs.terrain import Terrain
 from mademos.errors import ConfigError
 from mademos.robot import Robot
 
-Index = np.ndarray | slice  # robots to work on: indices [K] or a slice
-ALL = slice(None)
+
+@dataclasses.dataclass
+class EpisodeState:
+    """The env's own per-robot bookkeeping (N robots, n motors, D observation). Every field is
+    saved for resume: a new field cannot be left out of it.
+
+    Attributes:
+        actions: [N, n] the actions applied in the last step (clipped to the action space).
+        last_actions: [N, n] the step before's.
+        episode_step: [N] control steps since each robot's reset.
+        origins: [N, 3] where each robot started its episode.
+        obs: [N, D] the last observations.
+    """
+
+    actions: np.ndarray
+    last_actions: np.ndarray
+    episode_step: np.ndarray
+    origins: np.ndarray
+    obs: np.ndarray
+
+    @classmethod
+    def zeros(cls, num_envs: int, num_motors: int, obs_dim: int) -> EpisodeState:
+        return cls(
+            actions=np.zeros((num_envs, num_motors)),
+            last_actions=np.zeros((num_envs, num_motors)),
+            episode_step=np.zeros(num_envs, dtype=np.int64),
+            origins=np.zeros((num_envs, 3)),
+            obs=np.zeros((num_envs, obs_dim), dtype=np.float32),
+        )
+
+    def state_dict(self) -> dict[str, np.ndarray]:
+        return {f.name: getattr(self, f.name).copy() for f in dataclasses.fields(self)}
+
+    def load_state_dict(self, state: dict[str, np.ndarray]) -> None:
+        for f in dataclasses.fields(self):
+            getattr(self, f.name)[:] = state[f.name]
 
 
 class LocomotionEnv:
@@ -71,6 +116,10 @@ class LocomotionEnv:
             config.sim.nthread,
             num_variants=1 + config.domain_rand.variants,
         )
+        self.kinematics = Kinematics(self.robot, self.model, self.sim)
+        self.commands = Commands(config.commands, num_envs, self.dt)
+        self.randomization = Randomization(config.domain_rand, self.sim, self.dt)
+        self.malfunctions = Malfunctions(self.robot.motors, self.sim)
         self.layout = ObservationLayout(
             self.robot.motors, self.robot.branches, config.commands.random
         )
@@ -89,17 +138,7 @@ class LocomotionEnv:
             else None
         )
         self._make_spaces()
-        n = self.robot.num_motors
-        self.actions = np.zeros((num_envs, n))
-        self.last_actions = np.zeros((num_envs, n))
-        self.episode_step = np.zeros(num_envs, dtype=np.int64)
-        self.command = np.zeros((num_envs, 3))
-        self.origins = np.zeros((num_envs, 3))
-        self.obs_noise = np.zeros(n)  # motor_noise sigma per motor
-        self.stuck_motors = np.zeros(n, dtype=bool)  # motor_stuck: which motors are held
-        self.stuck_angle = np.zeros(n)  # ... and at which angle
-        self.obs = np.zeros((num_envs, self.layout.global_dim), dtype=np.float32)
-        self._randomized = False  # variants are drawn at the first reset (or a seeded one)
+        self.episode = EpisodeState.zeros(num_envs, self.robot.num_motors, self.layout.global_dim)
         self._no_levels = np.zeros(num_envs)  # terrain level in the state without a curriculum
 
     # -- set-up ------------------------------------------------------------------------------
@@ -109,8 +148,6 @@ class LocomotionEnv:
         self.default_pose = robot.default_pose.copy()
         self.lower = np.array([robot.joints[m].lower for m in robot.motors])
         self.upper = np.array([robot.joints[m].upper for m in robot.motors])
-        self.qpos_ids = np.array([model.jnt_qposadr[model.joint(m).id] for m in robot.motors])
-        self.qvel_ids = np.array([model.jnt_dofadr[model.joint(m).id] for m in robot.motors])
         self.home_height = float(model.key_qpos[0, 2])
         names = [model.sensor(i).name for i in range(model.nsensor)]
         self.torque_sensors = np.array(
@@ -163,55 +200,52 @@ class LocomotionEnv:
                 self.curriculum.reseed(self.rng)
         if level is not None:
             self._start_on_level(level)
-        if seed is not None or not self._randomized:
-            dr = self.config.domain_rand
-            self.sim.randomize_variants(self.rng, dr.friction_range, dr.added_mass_range)
-            self._randomized = True
+        if seed is not None or not self.randomization.drawn:
+            self.randomization.draw_variants(self.rng)
         self.reset_robots(np.arange(self.num_envs))
-        self.obs = self._observe()
-        return self.obs.copy(), {}
+        self.episode.obs[:] = self._observe()
+        return self.episode.obs.copy(), {}
 
     def step(
         self, actions: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, StepInfo]:
         """Applies actions [N, n]; returns (obs [N, D], reward [N], terminated [N],
         truncated [N], info)."""
         actions = self._checked_actions(actions)
-        self.last_actions[:] = self.actions
-        np.minimum(np.maximum(actions, self.action_low), self.action_high, out=self.actions)
-        targets = self.default_pose + self.config.control.action_scale * self.actions
-        if self.stuck_motors.any():
-            targets[:, self.stuck_motors] = self.stuck_angle[self.stuck_motors]
-        diverged = self.sim.step(targets)
+        episode = self.episode
+        episode.last_actions[:] = episode.actions
+        np.minimum(np.maximum(actions, self.action_low), self.action_high, out=episode.actions)
+        targets = self.default_pose + self.config.control.action_scale * episode.actions
+        diverged = self.sim.step(self.malfunctions.held_targets(targets))
         if np.count_nonzero(diverged):
             self.reset_robots(np.flatnonzero(diverged))
-        self.episode_step += 1
-        self._maybe_push()
-        self._maybe_resample_commands()
+        episode.episode_step += 1
+        self.randomization.push_due(episode.episode_step, self.rng)
+        self.commands.resample_due(episode.episode_step, self.rng)
         quantities = self._quantities()
         reward, terms = self.rewards.compute(quantities)
         fell = self._fallen(quantities)
         terminated = fell & ~diverged
-        truncated = (self.episode_step >= self.max_episode_steps) | diverged
+        truncated = (episode.episode_step >= self.max_episode_steps) | diverged
         done = terminated | truncated
-        info: dict[str, Any] = {
-            "reward_terms": terms,
-            "forward_velocity": quantities.lin_vel[:, 0],
-            "target_velocity": quantities.command[:, 0].copy(),
-            "fell": fell,
-            "diverged": diverged,
-            "episode_length": self.episode_step.copy(),
-        }
-        obs = self.obs = self._observe(quantities)
+        info = StepInfo(
+            reward_terms=terms,
+            forward_velocity=quantities.lin_vel[:, 0],
+            target_velocity=quantities.command[:, 0].copy(),
+            fell=fell,
+            diverged=diverged,
+            episode_length=episode.episode_step.copy(),
+        )
+        obs = episode.obs
+        obs[:] = self._observe(quantities)
         if np.count_nonzero(done):
             ids = np.flatnonzero(done)
             info["final_obs"] = obs[ids].copy()
             info["final_state"] = self.state(ids)
             info["done_ids"] = ids
             if self.curriculum is not None:
-                self.curriculum.update(
-                    ids, self._walked(ids), self.command[ids, 0] * self.config.episode_length_s
-                )
+                commanded = self.commands.values[ids, 0] * self.config.episode_length_s
+                self.curriculum.update(ids, self._walked(ids), commanded)
             self.reset_robots(ids)
             obs[ids] = self._observe(ids=ids)
         if self.curriculum is not None:
@@ -240,96 +274,46 @@ class LocomotionEnv:
             return
         self.sim.reset(ids)
         k = len(ids)
-        if len(self.sim.variants) > 1:
-            self.sim.assign_variants(ids, self.rng.integers(len(self.sim.variants), size=k))
+        self.randomization.reset(ids, self.rng)
         origins = np.zeros((k, 3))
         if self.curriculum is not None:
             origins = self.curriculum.origins(ids)
         elif self.terrain is not None:
             origins = self.terrain.origins[0, 0][None, :].repeat(k, axis=0)
-        self.origins[ids] = origins
+        self.episode.origins[ids] = origins
         qpos = self.sim.view("qpos", ids)
         spread = 0.0 if self.terrain is None else self.config.terrain.platform / 4
         qpos[:, :2] = origins[:, :2] + self.rng.uniform(-spread, spread, size=(k, 2))
         qpos[:, 2] = origins[:, 2] + self.home_height
-        noise = self.config.domain_rand.init_joint_noise
-        joints = self.default_pose + self.rng.uniform(
-            -noise, noise, size=(k, self.robot.num_motors)
-        )
-        joints[:, self.stuck_motors] = self.stuck_angle[self.stuck_motors]  # starts held
-        qpos[:, self.qpos_ids] = np.clip(joints, self.lower, self.upper)
+        joints = self.randomization.initial_joints(self.default_pose, k, self.rng)
+        joints = self.malfunctions.held_targets(joints)  # a stuck motor starts held
+        qpos[:, self.kinematics.qpos_ids] = np.clip(joints, self.lower, self.upper)
         self.sim.state[ids, self.sim.slices["qpos"]] = qpos
-        self.actions[ids] = 0.0
-        self.last_actions[ids] = 0.0
-        self.episode_step[ids] = 0
-        self.command[ids] = self._sample_commands(k)
-
-    def _sample_commands(self, k: int) -> np.ndarray:
-        c = self.config.commands
-        if not c.random:
-            return np.tile([c.forward_velocity, 0.0, 0.0], (k, 1))
-        return np.stack(
-            [
-                self.rng.uniform(*c.vx_range, k),
-                self.rng.uniform(*c.vy_range, k),
-                self.rng.uniform(*c.yaw_range, k),
-            ],
-            axis=1,
-        )
-
-    def _maybe_resample_commands(self) -> None:
-        c = self.config.commands
-        if not c.random:
-            return
-        interval = max(1, round(c.resample_s / self.dt))
-        due = np.flatnonzero(self.episode_step % interval == 0)
-        if len(due):
-            self.command[due] = self._sample_commands(len(due))
-
-    def _maybe_push(self) -> None:
-        dr = self.config.domain_rand
-        if dr.push_interval_s <= 0:
-            return
-        interval = max(1, round(dr.push_interval_s / self.dt))
-        pushed = np.flatnonzero(self.episode_step % interval == 0)
-        if len(pushed):
-            qvel = self.sim.slices["qvel"]
-            kick = self.rng.uniform(-dr.push_velocity, dr.push_velocity, size=(len(pushed), 2))
-            self.sim.state[pushed, qvel.start : qvel.start + 2] += kick
+        self.episode.actions[ids] = 0.0
+        self.episode.last_actions[ids] = 0.0
+        self.episode.episode_step[ids] = 0
+        self.commands.reset(ids, self.rng)
 
     # -- per-step quantities -----------------------------------------------------------------
 
-    def _base(self, ids: Index = ALL) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """(position [K, 3], rotation base->world [K, 3, 3], lin vel [K, 3] and ang vel [K, 3]
-        in the base frame) of robots `ids`."""
-        qpos, qvel = self.sim.view("qpos", ids), self.sim.view("qvel", ids)
-        rotation = quat_to_matrix(qpos[:, 3:7])
-        lin_vel = np.matmul(qvel[:, None, 0:3], rotation)[:, 0]  # free joint: world linear
-        return qpos[:, :3], rotation, lin_vel, qvel[:, 3:6]  # free joint: local angular
-
-    def _joints(self, ids: Index = ALL) -> tuple[np.ndarray, np.ndarray]:
-        return (
-            self.sim.view("qpos", ids)[:, self.qpos_ids],
-            self.sim.view("qvel", ids)[:, self.qvel_ids],
-        )
-
     def _quantities(self) -> StepQuantities:
-        _, rotation, lin_vel, ang_vel = self._base()
-        q, qd = self._joints()
+        _, rotation, lin_vel, ang_vel = self.kinematics.base()
+        q, qd = self.kinematics.joints()
         sensors = self.sim.sensordata
-        phase = self.gait.clock(self.episode_step * self.dt)
+        episode = self.episode
+        phase = self.gait.clock(episode.episode_step * self.dt)
         return StepQuantities(
             lin_vel=lin_vel,
             ang_vel=ang_vel,
-            gravity=-rotation[:, 2, :],
+            gravity=projected_gravity(rotation),
             q=q,
             qd=qd,
             torques=sensors[:, self.torque_sensors],  # applied in the last physics step
-            actions=self.actions,
-            last_actions=self.last_actions,
+            actions=episode.actions,
+            last_actions=episode.last_actions,
             contacts=sensors[:, self.foot_sensors] > 0,
             body_contacts=np.count_nonzero(sensors[:, self.penalized_sensors] > 0, axis=1),
-            command=self.command,
+            command=self.commands.values,
             q_ref=self.gait.joint_targets(phase),
             stance_ref=self.gait.stance(phase),
             phase=phase,
@@ -349,47 +333,46 @@ class LocomotionEnv:
         return position[:, 2] - ground
 
     def _walked(self, ids: np.ndarray) -> np.ndarray:
-        return np.linalg.norm(self.sim.view("qpos", ids)[:, :2] - self.origins[ids, :2], axis=1)
+        start = self.episode.origins[ids, :2]
+        return np.linalg.norm(self.sim.view("qpos", ids)[:, :2] - start, axis=1)
 
     def _observe(self, s: StepQuantities | None = None, ids: Index = ALL) -> np.ndarray:
         """Global observations [K, D] of robots `ids` (all, when computed from this step's
         quantities `s`), with the noise of motor_noise applied."""
         if s is None:
-            _, rotation, _, _ = self._base(ids)
-            gravity = -rotation[:, 2, :]
-            phase = self.gait.clock(self.episode_step[ids] * self.dt)
-            q, qd = self._joints(ids)
+            _, rotation, _, _ = self.kinematics.base(ids)
+            gravity = projected_gravity(rotation)
+            phase = self.gait.clock(self.episode.episode_step[ids] * self.dt)
+            q, qd = self.kinematics.joints(ids)
         else:
             gravity, phase, q, qd = s.gravity, s.phase, s.q, s.qd
-        if self.obs_noise.any():
-            q = q + self.rng.normal(size=q.shape) * self.obs_noise
-            qd = qd + self.rng.normal(size=qd.shape) * self.obs_noise
+        q, qd = self.malfunctions.observed(q, qd, self.rng)
         groups = {
             "gravity": gravity,
             "clock": ReferenceGait.clock_observation(phase),
             "joint_pos": q - self.default_pose,
             "joint_vel": qd * self.config.dof_vel_scale,
-            "last_action": self.actions[ids],
+            "last_action": self.episode.actions[ids],
         }
         if "command" in self.layout.slices:
-            groups["command"] = self.command[ids]
+            groups["command"] = self.commands.values[ids]
         return self.layout.assemble(groups)
 
     def state(self, ids: Index = ALL) -> np.ndarray:
         """Privileged state [K, state_dim] float32 of robots `ids` for centralized critics: the
         global obs, base linear and angular velocity (base frame), height above terrain, foot
         contacts, command, terrain level."""
-        _, _, lin_vel, ang_vel = self._base(ids)
+        _, _, lin_vel, ang_vel = self.kinematics.base(ids)
         levels = self.curriculum.levels if self.curriculum is not None else self._no_levels
         contacts = (self.sim.sensordata[ids][:, self.foot_sensors] > 0).astype(np.float64)
         return np.concatenate(
             [
-                self.obs[ids],
+                self.episode.obs[ids],
                 lin_vel,
                 ang_vel,
                 self.base_height(ids)[:, None],
                 contacts,
-                self.command[ids],
+                self.commands.values[ids],
                 levels[ids, None],
             ],
             axis=1,
@@ -397,76 +380,51 @@ class LocomotionEnv:
 
     # -- resume -------------------------------------------------------------------------------
 
-    def state_dict(self) -> dict[str, Any]:
-        """Everything that evolves while the env runs (physics, episode bookkeeping, variants,
-        curriculum, malfunctions, random generator), so that a resumed run continues exactly."""
-        variants = self.sim.variants
-        state = {
-            "sim_state": self.sim.state.copy(),
-            "sensordata": self.sim.sensordata.copy(),
-            "variant": self.sim.variant.copy(),
-            "variant_friction": np.stack([v.geom_friction[:, 0] for v in variants]),
-            "variant_mass": np.stack([v.body_mass.copy() for v in variants]),
-            "actions": self.actions.copy(),
-            "last_actions": self.last_actions.copy(),
-            "episode_step": self.episode_step.copy(),
-            "command": self.command.copy(),
-            "origins": self.origins.copy(),
-            "obs": self.obs.copy(),
-            "obs_noise": self.obs_noise.copy(),
-            "stuck_motors": self.stuck_motors.copy(),
-            "stuck_angle": self.stuck_angle.copy(),
-            "randomized": self._randomized,
-            "rng": self.rng.bit_generator.state,
+    def parts(self) -> dict[str, Any]:
+        """The parts that hold state, by name: each has `state_dict` and `load_state_dict`."""
+        parts = {
+            "episode": self.episode,
+            "commands": self.commands,
+            "randomization": self.randomization,
+            "malfunctions": self.malfunctions,
         }
         if self.curriculum is not None:
-            state["levels"] = self.curriculum.levels.copy()  # its generator is self.rng
-        return state
+            parts["curriculum"] = self.curriculum
+        return parts
+
+    def state_dict(self) -> dict[str, Any]:
+        """Everything that evolves while the env runs, so that a resumed run continues
+        exactly: the physics, every part's state and the random generator."""
+        return {
+            "sim": {"state": self.sim.state.copy(), "sensordata": self.sim.sensordata.copy()},
+            **{name: part.state_dict() for name, part in self.parts().items()},
+            "rng": self.rng.bit_generator.state,
+        }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
-        """Restores a `state_dict` taken from an env with the same config and num_envs."""
-        if state["sim_state"].shape != self.sim.state.shape:
+        """Restores a `state_dict` taken from an env with the same config and num_envs (or a
+        state saved before the env had parts)."""
+        if "sim" not in state:
+            state = state_from_before_parts(state)
+        sim = state["sim"]
+        if sim["state"].shape != self.sim.state.shape:
             raise ValueError(
-                f"saved env state is for {state['sim_state'].shape[0]} robots with state size "
-                f"{state['sim_state'].shape[1]}, this env has {self.sim.state.shape}"
+                f"saved env state is for {sim['state'].shape[0]} robots with state size "
+                f"{sim['state'].shape[1]}, this env has {self.sim.state.shape}"
             )
-        if state["sensordata"].shape != self.sim.sensordata.shape:
+        if sim["sensordata"].shape != self.sim.sensordata.shape:
             # the model's sensors changed (e.g. a state saved before torque sensors existed)
             raise ValueError(
-                f"saved env state has {state['sensordata'].shape[1]} sensor values per robot, "
+                f"saved env state has {sim['sensordata'].shape[1]} sensor values per robot, "
                 f"this env's model has {self.sim.sensordata.shape[1]}"
             )
-        self.sim.state[:] = state["sim_state"]
-        self.sim.sensordata[:] = state["sensordata"]
-        for variant, friction, mass in zip(
-            self.sim.variants, state["variant_friction"], state["variant_mass"], strict=True
-        ):
-            variant.geom_friction[:, 0] = friction
-            variant.body_mass[:] = mass
-        self.sim.assign_variants(np.arange(self.num_envs), np.asarray(state["variant"]))
-        for name in (
-            "actions",
-            "last_actions",
-            "episode_step",
-            "command",
-            "origins",
-            "obs",
-            "obs_noise",
-            "stuck_motors",
-            "stuck_angle",
-        ):
-            getattr(self, name)[:] = state[name]
-        for index in range(self.robot.num_motors):
-            motor = f"{STUCK_PREFIX}{self.robot.motors[index]}"
-            self.sim.set_equality(
-                motor, bool(self.stuck_motors[index]), float(self.stuck_angle[index])
-            )
-        self._randomized = bool(state["randomized"])
+        self.sim.state[:] = sim["state"]
+        self.sim.sensordata[:] = sim["sensordata"]
+        for name, part in self.parts().items():
+            part.load_state_dict(state[name])
         self.rng.bit_generator.state = state["rng"]
-        if self.curriculum is not None:
-            self.curriculum.levels[:] = state["levels"]
 
-    # -- checks and malfunctions -------------------------------------------------------------
+    # -- checks, and the malfunctions of robustness tests -------------------------------------
 
     def _checked_actions(self, actions: np.ndarray) -> np.ndarray:
         if isinstance(actions, Mapping):
@@ -489,67 +447,39 @@ class LocomotionEnv:
             )
         return actions
 
-    def _motor(self, motor: str) -> int:
-        if motor not in self.robot.motors:
-            raise ValueError(f"unknown motor '{motor}'; motors: {', '.join(self.robot.motors)}")
-        return self.robot.motors.index(motor)
-
     def motor_noise(self, motor: str, sigma: float) -> None:
         """Adds Gaussian noise (std `sigma`) to that motor's observed position and velocity."""
-        if sigma < 0:
-            raise ValueError(f"noise sigma must be non-negative, got {sigma}")
-        self.obs_noise[self._motor(motor)] = sigma
+        self.malfunctions.add_noise(motor, sigma)
 
     def motor_stuck(self, motor: str, angle: float) -> None:
         """Holds that joint at `angle` whatever the policy commands (for every robot)."""
-        index = self._motor(motor)
-        self.stuck_angle[index] = angle
-        self.stuck_motors[index] = True
-        self.sim.set_equality(f"{STUCK_PREFIX}{motor}", True, angle)
+        self.malfunctions.stick(motor, angle)
 
     def clear_malfunctions(self) -> None:
         """Removes all motor noise and frees all stuck motors."""
-        self.obs_noise[:] = 0.0
-        for index in np.flatnonzero(self.stuck_motors):
-            self.sim.set_equality(f"{STUCK_PREFIX}{self.robot.motors[index]}", False)
-        self.stuck_motors[:] = False
+        self.malfunctions.clear()
 
 
-def _quat_to_matrix_operator() -> np.ndarray:
-    """A [16, 9] matrix taking the outer product q q^T (flattened) to 2 x the non-identity
-    part of the rotation matrix of q = (w, x, y, z): R = I + reshape(vec(q q^T) @ A)."""
-    w, x, y, z = range(4)
-
-    def pair(a: int, b: int) -> int:
-        return 4 * a + b
-
-    terms = {  # R[i][j] - I[i][j] as signed sums of 2 q_a q_b
-        (0, 0): [(-1, y, y), (-1, z, z)],
-        (0, 1): [(1, x, y), (-1, w, z)],
-        (0, 2): [(1, x, z), (1, w, y)],
-        (1, 0): [(1, x, y), (1, w, z)],
-        (1, 1): [(-1, x, x), (-1, z, z)],
-        (1, 2): [(1, y, z), (-1, w, x)],
-        (2, 0): [(1, x, z), (-1, w, y)],
-        (2, 1): [(1, y, z), (1, w, x)],
-        (2, 2): [(-1, x, x), (-1, y, y)],
+def state_from_before_parts(flat: dict[str, Any]) -> dict[str, Any]:
+    """An env state saved as one flat dict (before the env had parts) in today's layout."""
+    episode = ("actions", "last_actions", "episode_step", "origins", "obs")
+    state = {
+        "sim": {"state": flat["sim_state"], "sensordata": flat["sensordata"]},
+        "episode": {name: flat[name] for name in episode},
+        "commands": {"values": flat["command"]},
+        "randomization": {
+            "drawn": flat["randomized"],
+            "variant": flat["variant"],
+            "friction": flat["variant_friction"],
+            "mass": flat["variant_mass"],
+        },
+        "malfunctions": {
+            "noise": flat["obs_noise"],
+            "stuck": flat["stuck_motors"],
+            "angle": flat["stuck_angle"],
+        },
+        "rng": flat["rng"],
     }
-    operator = np.zeros((16, 9))
-    for (i, j), products in terms.items():
-        for sign, a, b in products:
-            operator[pair(a, b), 3 * i + j] += 2.0 * sign
-    return operator
-
-
-_QUAT_TO_MATRIX = _quat_to_matrix_operator()
-_IDENTITY = np.eye(3).reshape(9)
-
-
-def quat_to_matrix(quat: np.ndarray) -> np.ndarray:
-    """Rotation matrices [N, 3, 3] of unit quaternions (w, x, y, z) [N, 4].
-
-    One outer product and one matrix product for the whole batch, so that small batches (the
-    single-robot PettingZoo env) pay few NumPy calls.
-    """
-    outer = (quat[:, :, None] * quat[:, None, :]).reshape(-1, 16)
-    return (outer @ _QUAT_TO_MATRIX + _IDENTITY).reshape(-1, 3, 3)
+    if "levels" in flat:
+        state["curriculum"] = {"levels": flat["levels"]}
+    return state

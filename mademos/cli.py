@@ -11,6 +11,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from mademos import envs
+from mademos.algos.registry import ALGORITHMS
 from mademos.config import set_dotted, to_dict
 from mademos.errors import MademosError
 from mademos.robot import Robot
@@ -47,6 +48,7 @@ def branches_command(args: argparse.Namespace) -> None:
 def train_command(args: argparse.Namespace) -> None:
     """Trains demos, ppo or mappo; writes a run directory."""
     from mademos.config import parse_assignment
+    from mademos.training.run_dir import RunDir
     from mademos.training.trainer import Trainer
 
     assignments = dict(parse_assignment(text) for text in args.set)
@@ -60,7 +62,7 @@ def train_command(args: argparse.Namespace) -> None:
         run_dir = Path(
             args.run_dir or f"runs/{env_label(config)}-{config.algo}-s{config.runner.seed}-{stamp}"
         )
-        if run_dir.is_dir() and any(run_dir.iterdir()):
+        if not RunDir(run_dir).is_empty():
             raise MademosError(
                 f"run directory {run_dir} is not empty; use --resume {run_dir} to continue it"
             )
@@ -114,13 +116,13 @@ def env_label(config) -> str:
 def _resumed_config(run_dir: Path, args: argparse.Namespace, flags: dict, assignments: dict):
     """The config of the run in `run_dir` with the new flags and `--set` values, and whether
     there is a checkpoint to resume from (a run stopped before its first save starts again)."""
-    from mademos.config import build, load_yaml
+    from mademos.config import build
     from mademos.training import train_config
+    from mademos.training.run_dir import RunDir
 
-    if not (run_dir / "config.yaml").is_file():
-        raise MademosError(f"--resume {run_dir}: not a run directory (no config.yaml)")
-    saved = load_yaml(run_dir / "config.yaml")
-    config = train_config.from_record(saved, where=f"{run_dir}/config.yaml")
+    files = RunDir(run_dir)
+    files.require("--resume")
+    config = train_config.from_record(files.read_config(), where=str(files.config_path))
     given_env = ("env", args.env, config.env_name)
     for name, given, kept in (given_env, ("algo", args.algo, config.algo)):
         if given is not None and given != kept:
@@ -134,14 +136,13 @@ def _resumed_config(run_dir: Path, args: argparse.Namespace, flags: dict, assign
         )
     data = set_dotted(to_dict(config), {k: v for k, v in flags.items() if v is not None})
     config = build(train_config.TrainConfig, set_dotted(data, assignments), where="config")
-    if (run_dir / "checkpoints" / "last.pt").is_file():
+    if files.has_checkpoint():
         return config, True
     print(
         f"mademos: {run_dir} stopped before its first checkpoint; starting it again",
         file=sys.stderr,
     )
-    for stale in ("metrics.csv", "config.yaml"):
-        (run_dir / stale).unlink(missing_ok=True)
+    files.forget_unsaved_start()
     return config, False
 
 
@@ -187,15 +188,16 @@ def eval_command(args: argparse.Namespace) -> None:
 
 def plot_command(args: argparse.Namespace) -> None:
     """Learning curves of several runs on the same axes."""
-    from mademos.config import load_yaml
     from mademos.training.plots import learning_curve, read_metrics
+    from mademos.training.run_dir import RunDir
 
     runs = {}
-    for run_dir in map(Path, args.runs):
-        if not (run_dir / "metrics.csv").is_file():
-            raise MademosError(f"{run_dir}: no metrics.csv (not a run directory?)")
-        saved = load_yaml(run_dir / "config.yaml")
-        runs[f"{saved.get('algo')} ({run_dir.name})"] = read_metrics(run_dir / "metrics.csv")
+    for run_dir in map(RunDir, args.runs):
+        run_dir.require("plot")
+        if not run_dir.metrics_path.is_file():
+            raise MademosError(f"plot {run_dir.path}: no metrics.csv yet")
+        label = f"{run_dir.read_config().get('algo')} ({run_dir.path.name})"
+        runs[label] = read_metrics(run_dir.metrics_path)
     learning_curve(runs, Path(args.out), title=args.title)
     print(args.out)
 
@@ -247,7 +249,11 @@ def add_set_argument(parser: argparse.ArgumentParser) -> None:
 
 def add_run_arguments(parser: argparse.ArgumentParser) -> None:
     """What to train: the arguments `train` and `config` share."""
-    parser.add_argument("--algo", choices=["demos", "ppo", "mappo"], help="default: demos")
+    parser.add_argument(
+        "--algo",
+        choices=list(ALGORITHMS),
+        help="; ".join(a.summary for a in ALGORITHMS.values()) + " (default: demos)",
+    )
     parser.add_argument(
         "--env",
         help="a registered env (default: humanoid_terrain; with --urdf: terrain, the default "
@@ -348,7 +354,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument(
         "--train",
         nargs="+",
-        choices=["demos", "ppo", "mappo"],
+        choices=list(ALGORITHMS),
         metavar="ALGO",
         help="measure training throughput (whole iterations) of demos, ppo and/or mappo "
         "against env-only stepping, in alternation",

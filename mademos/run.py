@@ -15,8 +15,8 @@ import numpy as np
 import torch
 
 from mademos.algos.acceleration import torch_threads
-from mademos.algos.actors import CentralizedActor
 from mademos.algos.ppo import ActorCritic
+from mademos.algos.registry import algorithm
 from mademos.config import merge
 from mademos.envs.locomotion import LocomotionEnv
 from mademos.envs.multiagent import BatchedMultiAgentEnv, merge_observations
@@ -24,6 +24,7 @@ from mademos.envs.pettingzoo_env import MademosParallelEnv
 from mademos.errors import MademosError
 from mademos.training import checkpoint as checkpoints
 from mademos.training.policies import make_actor_critic
+from mademos.training.run_dir import RunDir
 from mademos.training.train_config import TrainConfig, from_record
 from mademos.training.trainer import make_env
 
@@ -119,9 +120,9 @@ class LoadedRun:
         out), each agent seeing only its own local observation; its action lives in the agent's
         action space of the run's action mode (all motors for demos, its own for mappo)."""
         actor = self.actor_critic.actor
-        if isinstance(actor, CentralizedActor):
+        if not algorithm(self.config.algo).local_inputs:
             raise MademosError(
-                "a centralized ppo actor needs every agent's observation; "
+                f"a {self.config.algo} actor needs every agent's observation; "
                 "it has no per-agent policy to export (run.policy takes them all)"
             )
         normalizer = self.actor_critic.obs_normalizer
@@ -152,14 +153,6 @@ def _float64(means: Mapping[str, torch.Tensor]) -> dict[str, torch.Tensor]:
     return {agent: mean.double() for agent, mean in means.items()}
 
 
-def checkpoint_path(run_dir: Path, name: str) -> Path:
-    folder = Path(run_dir) / "checkpoints"
-    candidate = folder / (name if name.endswith(".pt") else f"{name}.pt")
-    if not candidate.exists() and name.isdigit():
-        candidate = folder / f"iter_{int(name):06d}.pt"
-    return candidate
-
-
 def load_run(run_dir: str | Path, checkpoint: str = "last") -> LoadedRun:
     """Loads a run directory: its config, an env factory and a deterministic policy.
 
@@ -167,10 +160,9 @@ def load_run(run_dir: str | Path, checkpoint: str = "last") -> LoadedRun:
         run_dir: the directory `mademos train` wrote.
         checkpoint: `last`, an iteration number, or a checkpoint file name.
     """
-    run_dir = Path(run_dir)
-    if not (run_dir / "config.yaml").is_file():
-        raise MademosError(f"{run_dir}: not a mademos run directory (no config.yaml)")
-    path = checkpoint_path(run_dir, checkpoint)
+    files = RunDir(run_dir)
+    files.require("load")
+    path = files.checkpoint(checkpoint)
     payload = checkpoints.load(path)
     with checkpoints.reading(path):
         config = from_record(payload["config"], where=f"{path}")
@@ -210,7 +202,7 @@ def evaluate(
         steps = env.max_episode_steps if seconds is None else round(seconds / env.dt)
         fell = np.zeros(num_envs, dtype=bool)
         velocity, returns, alive_steps = np.zeros(num_envs), np.zeros(num_envs), np.zeros(num_envs)
-        target = float(env.command[:, 0].mean())
+        target = float(env.commands.values[:, 0].mean())
         for _ in range(steps):
             obs, reward, terminated, _, info = env.step(run.policy(obs))
             alive = ~fell

@@ -58,4 +58,4 @@ def test_bad_robot_exits_2_with_one_message(target, tmp_path):
 
 def test_plot_needs_run_directories(tmp_path, capsys):
     assert main(["plot", str(tmp_path), "--out", str(tmp_path / "x.png")]) == 2
-    assert "no metrics.csv" in capsys.readouterr().err
+    assert "not a mademos run directory (no config.yaml)" in capsys.readouterr().err

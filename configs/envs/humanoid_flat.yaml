@@ -4,7 +4,6 @@ commands:
   forward_velocity: 0.4
 gait:
   period: 0.8
-  duty: 0.5
   joints:
     left_hip_pitch: {amplitude: 0.2, phase: -0.25}
     right_hip_pitch: {amplitude: 0.2, phase: 0.25}

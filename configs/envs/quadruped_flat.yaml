@@ -1,10 +1,8 @@
-# The bundled quadruped (Unitree A1 size) walking forward on a plane, trotting.
-robot: quadruped
+# The bundled quadruped (Unitree A1 size; the default robot) walking forward on a plane,
+# trotting with the default gait period and duty.
 commands:
   forward_velocity: 0.6
 gait:
-  period: 0.5
-  duty: 0.5
   # trot: FL and RR together, FR and RL half a cycle later; the thigh swings forward and the
   # calf folds while the foot is in the air
   joints:

@@ -13,17 +13,10 @@ import numpy as np
 import torch
 
 from mademos.algos.acceleration import Compiled, network_precision, torch_threads
-from mademos.algos.actors import DemosActor
-from mademos.algos.demos import (
-    ConnectionMeter,
-    connection_strength,
-    motor_strength,
-    relative_strength,
-)
+from mademos.algos.demos import ConnectionMeter
 from mademos.algos.ppo import ActorCritic, PPOConfig
 from mademos.algos.storage import RolloutStorage
 from mademos.envs.multiagent import BatchedMultiAgentEnv
-from mademos.training.plots import connection_column
 from mademos.training.policies import ActionSplitter
 
 
@@ -97,7 +90,8 @@ class PolicyStep(NamedTuple):
         actions, means, stds: [N, n] the sampled robot action and its distribution.
         log_probs: [N].
         agent_actions: {agent: [N, m_i]} float64, the shares the env combines into `actions`.
-        strength, motor_strength: DEMOS's C [b, b] and S [b, n] of this step (else None).
+        connections: DEMOS's C [b, b] and S [b, n] of this step, or None when the algorithm
+            measures no connections.
     """
 
     obs: torch.Tensor
@@ -107,8 +101,7 @@ class PolicyStep(NamedTuple):
     stds: torch.Tensor
     log_probs: torch.Tensor
     agent_actions: dict[str, torch.Tensor]
-    strength: torch.Tensor | None
-    motor_strength: torch.Tensor | None
+    connections: tuple[torch.Tensor, torch.Tensor] | None
 
 
 class RolloutCollector:
@@ -127,6 +120,8 @@ class RolloutCollector:
         bfloat16: matrix products in bfloat16.
         compiled: compile the step and the critic's pass over the rollout.
         threads: torch CPU threads while collecting (0: leave as it is).
+        connection_meter: measures DEMOS's connection strengths on the way (the algorithm's
+            registry entry makes it), or None.
 
     Attributes:
         obs: [N, D] the current global observations.
@@ -143,15 +138,13 @@ class RolloutCollector:
         bfloat16: bool,
         compiled: bool,
         threads: int = 1,
+        connection_meter: ConnectionMeter | None = None,
     ):
         self.env, self.actor_critic, self.storage, self.config = env, actor_critic, storage, config
         self.device, self.bfloat16, self.threads = device, bfloat16, threads
         self.splitter = ActionSplitter(env, device)
         self.episodes = EpisodeTracker(env.num_envs)
-        actor = actor_critic.actor
-        self.connection_meter = (
-            ConnectionMeter(actor.branch_motors) if isinstance(actor, DemosActor) else None
-        )
+        self.connection_meter = connection_meter
         self.act = Compiled(self._act, compiled)
         # compiled for the one pass over a whole rollout's states; other batches vary in size
         self.rollout_values = Compiled(self.values, compiled)
@@ -160,6 +153,21 @@ class RolloutCollector:
     def reset(self, seed: int) -> None:
         observations, _ = self.env.reset(seed=seed)
         self.obs = self.env.merge(observations)
+
+    def state_dict(self) -> dict[str, np.ndarray]:
+        """What a resumed run needs to continue collecting exactly: the current observations
+        [N, D] and every robot's running episode return and length [N]."""
+        return {
+            "obs": self.obs,
+            "episode_returns": self.episodes.returns,
+            "episode_lengths": self.episodes.lengths,
+        }
+
+    def load_state_dict(self, state: dict[str, np.ndarray]) -> None:
+        """Restores `state_dict()`'s arrays (same robots)."""
+        self.obs = np.array(state["obs"])
+        self.episodes.returns[:] = state["episode_returns"]
+        self.episodes.lengths[:] = state["episode_lengths"]
 
     def collect(self) -> dict[str, float]:
         """Fills the rollout storage; returns per-step means of the reward and its terms."""
@@ -195,12 +203,10 @@ class RolloutCollector:
             std = log_std.exp().expand_as(mean)
             action = mean + std * noise
             shares = self.splitter.shares(action, mean, agent_means)
-            strength = motors = None
+            connections = None
             if self.connection_meter is not None:
                 outputs = torch.stack(list(agent_means.values()), dim=1)
-                membership = self.connection_meter.membership
-                strength = connection_strength(outputs, membership, self.config.demos_p)
-                motors = motor_strength(outputs)
+                connections = self.connection_meter.measure(outputs)
             return PolicyStep(
                 obs_n,
                 state_n,
@@ -209,8 +215,7 @@ class RolloutCollector:
                 std,
                 gaussian_log_prob(noise, log_std),
                 {a: share.double() for a, share in shares.items()},
-                strength,
-                motors,
+                connections,
             )
 
     def _rollout_step(self, sums: dict[str, float]) -> None:
@@ -222,8 +227,8 @@ class RolloutCollector:
         # so a resumed run continues the same noise, and a GPU run samples what a CPU run would
         noise = torch.randn(obs.shape[0], env.robot.num_motors).to(self.device)
         step = self.act(obs, state, noise)
-        if self.connection_meter is not None:
-            self.connection_meter.add(step.strength, step.motor_strength)
+        if step.connections is not None:
+            self.connection_meter.add(*step.connections)
         observations, rewards, terminations, truncations, infos = env.step(
             {agent: share.cpu().numpy() for agent, share in step.agent_actions.items()}
         )
@@ -288,36 +293,8 @@ class RolloutCollector:
             sums[name] = sums.get(name, 0.0) + float(value)
 
     def connections(self) -> dict[str, float]:
-        """DEMOS, over the last rollout and the policy that collected it: C_ij
-        (`strength/i->j`), C_ij / C_jj (`connection/i->j`, i != j) and, for motors on several
-        branches, S_im (`motor_strength/i->m`)."""
-        meter, actor = self.connection_meter, self.actor_critic.actor
-        if meter is None:
+        """DEMOS's connection metrics over the last rollout and the policy that collected it
+        (`ConnectionMeter.row`); empty when the algorithm measures none."""
+        if self.connection_meter is None:
             return {}
-        strength = meter.strength()
-        relative = relative_strength(strength).cpu().numpy()
-        motors = meter.motor().cpu().numpy()
-        strength = strength.cpu().numpy()
-        agents, names = actor.agents, self.env.robot.motors
-        shared = np.flatnonzero(actor.branch_motors.sum(dim=0).cpu().numpy() > 1)
-        row = {
-            f"strength/{a}->{b}": float(strength[i, j])
-            for i, a in enumerate(agents)
-            for j, b in enumerate(agents)
-        }
-        row.update(
-            {
-                connection_column(a, b): float(relative[i, j])
-                for i, a in enumerate(agents)
-                for j, b in enumerate(agents)
-                if i != j
-            }
-        )
-        row.update(
-            {
-                f"motor_strength/{a}->{names[m]}": float(motors[i, m])
-                for i, a in enumerate(agents)
-                for m in shared
-            }
-        )
-        return row
+        return self.connection_meter.row(self.actor_critic.actor.agents, self.env.robot.motors)

@@ -8,6 +8,8 @@ import csv
 from collections.abc import Sequence
 from pathlib import Path
 
+from mademos.algos.demos import connection_column
+
 # Figures are drawn with matplotlib's object API (Figure, savefig) and no pyplot: importing
 # this module neither imports matplotlib nor switches a backend, and no window ever opens.
 
@@ -20,10 +22,6 @@ def read_metrics(path: Path) -> dict[str, list[float]]:
         key: [float(r[key]) if r[key] not in ("", "nan") else float("nan") for r in rows]
         for key in (rows[0] if rows else {})
     }
-
-
-def connection_column(source: str, target: str) -> str:
-    return f"connection/{source}->{target}"
 
 
 def learning_curve(runs: dict[str, dict[str, list[float]]], path: Path, title: str = "") -> None:

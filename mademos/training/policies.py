@@ -10,29 +10,24 @@ from __future__ import annotations
 
 import torch
 
-from mademos.algos.actors import Actor, CentralizedActor, DemosActor, LocalActors
 from mademos.algos.critic import Critic
 from mademos.algos.ppo import ActorCritic
+from mademos.algos.registry import algorithm
 from mademos.envs.multiagent import BatchedMultiAgentEnv
 from mademos.training.train_config import TrainConfig
-
-ACTION_MODES = {"ppo": "global", "demos": "global", "mappo": "local"}
-
-
-def make_actor(config: TrainConfig, env: BatchedMultiAgentEnv) -> Actor:
-    robot = env.robot
-    obs_index = {a: env.observation_index[a].tolist() for a in env.agents}
-    motors = {a: robot.motor_indices(a).tolist() for a in env.agents}
-    hidden, std = config.actor_hidden, config.ppo.init_std
-    if config.algo == "ppo":
-        return CentralizedActor(env.layout.global_dim, env.agents, robot.num_motors, hidden, std)
-    actor_class = DemosActor if config.algo == "demos" else LocalActors
-    return actor_class(obs_index, motors, env.layout.global_dim, robot.num_motors, hidden, std)
 
 
 def make_actor_critic(config: TrainConfig, env: BatchedMultiAgentEnv) -> ActorCritic:
     """The actor of `config.algo`, the shared critic and the normalizers, for this env."""
-    actor = make_actor(config, env)
+    robot = env.robot
+    actor = algorithm(config.algo).make_actor(
+        {a: env.observation_index[a].tolist() for a in env.agents},
+        {a: robot.motor_indices(a).tolist() for a in env.agents},
+        env.layout.global_dim,
+        robot.num_motors,
+        config.actor_hidden,
+        config.ppo.init_std,
+    )
     critic = Critic(env.state_dim, config.critic_hidden)
     return ActorCritic(actor, critic, env.layout.global_dim, env.state_dim)
 

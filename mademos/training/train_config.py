@@ -1,7 +1,8 @@
 """The typed training config, resolved from defaults, YAML files and command-line overrides.
 
-Resolution order (later wins): dataclass defaults (the paper's values) -> configs/train.yaml
--> configs/algos/<algo>.yaml -> --config FILE -> --num-envs/--steps/--seed -> --set key=value.
+Resolution order (later wins): dataclass defaults (the paper's values; the algorithm's actor
+sizes from `algos.registry`) -> --config FILE -> --num-envs/--steps/--seed -> --set key=value.
+No YAML file restates a default: `mademos config` prints the resolved whole.
 The env's part (`env`, overridden as `--set env.terrain.min_step=...`) is resolved on top of
 the registered env `env_name` once, here; a run records the result, so that loading or
 resuming it never asks the registry again.
@@ -13,18 +14,18 @@ import subprocess
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from importlib import metadata, resources
+from importlib import metadata
 from pathlib import Path
 from typing import Any
 
 from mademos.algos.acceleration import PRECISIONS
 from mademos.algos.ppo import PPOConfig
+from mademos.algos.registry import ALGORITHMS, algorithm
 from mademos.config import build, load_yaml, merge, set_dotted
 from mademos.envs.config import EnvConfig
 from mademos.envs.registry import env_config
 from mademos.errors import ConfigError
 
-ALGOS = ("demos", "ppo", "mappo")
 DEFAULT_ALGO, DEFAULT_ENV = "demos", "humanoid_terrain"
 COMPILE_MIN_ITERATIONS = 200
 LOGGERS = ("none", "wandb")
@@ -131,8 +132,8 @@ class TrainConfig:
         env_name: the registered env (or env YAML file) `env` was resolved from.
         env: the env's whole config, resolved once (robot, terrain, rewards, gait,
             randomization, commands).
-        actor_hidden: actor MLP sizes (ppo: [512, 256, 128]; demos and mappo: [256, 128, 64]
-            per branch).
+        actor_hidden: actor MLP sizes; None takes the algorithm's (`algos.registry`: ppo
+            [512, 256, 128]; demos and mappo [256, 128, 64] per branch).
         critic_hidden: the centralized critic's MLP sizes.
         connection_threshold: eta, relative connection strength below which a connection is
             weak (paper: 0.04); drawn in the connection-strength plot.
@@ -144,14 +145,18 @@ class TrainConfig:
     env: EnvConfig = field(default_factory=EnvConfig)
     runner: RunnerConfig = field(default_factory=RunnerConfig)
     ppo: PPOConfig = field(default_factory=PPOConfig)
-    actor_hidden: list[int] = field(default_factory=lambda: [256, 128, 64])
+    actor_hidden: list[int] | None = None
     critic_hidden: list[int] = field(default_factory=lambda: [512, 256, 128])
     connection_threshold: float = 0.04
     record: RunRecord = field(default_factory=RunRecord)
 
     def __post_init__(self):
-        if self.algo not in ALGOS:
-            raise ValueError(f"unknown algorithm '{self.algo}'; choose one of {', '.join(ALGOS)}")
+        if self.algo not in ALGORITHMS:
+            raise ValueError(
+                f"unknown algorithm '{self.algo}'; choose one of {', '.join(ALGORITHMS)}"
+            )
+        if self.actor_hidden is None:
+            self.actor_hidden = list(ALGORITHMS[self.algo].actor_hidden)
         for name, sizes in (
             ("actor_hidden", self.actor_hidden),
             ("critic_hidden", self.critic_hidden),
@@ -169,10 +174,6 @@ class TrainConfig:
             )
 
 
-def config_file(*parts: str) -> Path:
-    return Path(str(resources.files("mademos.configs").joinpath(*parts)))
-
-
 def resolve(
     algo: str | None = None,
     env: str | None = None,
@@ -186,12 +187,8 @@ def resolve(
     given = load_yaml(Path(config_path)) if config_path is not None else {}
     algo = algo or given.get("algo") or DEFAULT_ALGO
     env = env or given.get("env_name") or DEFAULT_ENV
-    if algo not in ALGOS:
-        raise ConfigError(f"unknown algorithm '{algo}'; choose one of {', '.join(ALGOS)}")
-    data: dict[str, Any] = load_yaml(config_file("train.yaml"))
-    data = merge(data, load_yaml(config_file("algos", f"{algo}.yaml")))
-    data = merge(data, given)
-    data = merge(data, {"algo": algo, "env_name": env})
+    algorithm(algo)  # a clear error before any file is read for it
+    data = merge(given, {"algo": algo, "env_name": env})
     data = set_dotted(data, {k: v for k, v in (flags or {}).items() if v is not None})
     data = set_dotted(data, assignments or {})
     data.pop("record", None)  # written by the run that starts from this config

@@ -2,36 +2,34 @@
 
 The loop runs through the batched multi-agent API (`BatchedMultiAgentEnv`): per-agent
 observations in, per-agent actions out, one shared reward, the privileged state for the critic.
-A run directory holds config.yaml, checkpoints/, metrics.csv and plots/.
+What it writes, and where, is `RunDir`'s.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import shutil
 import time
 from pathlib import Path
 from typing import Any
 
 import torch
-import yaml
 from tqdm import tqdm
 
 from mademos.algos.acceleration import use_bfloat16
-from mademos.algos.actors import DemosActor
 from mademos.algos.ppo import PPO
+from mademos.algos.registry import algorithm
 from mademos.algos.storage import RolloutStorage
 from mademos.config import build, merge, to_dict
 from mademos.envs.config import EnvConfig
 from mademos.envs.locomotion import LocomotionEnv
 from mademos.envs.multiagent import BatchedMultiAgentEnv
-from mademos.errors import ConfigError, MademosError
+from mademos.errors import ConfigError
 from mademos.training import checkpoint
-from mademos.training.atomic import atomic_open
 from mademos.training.collector import RolloutCollector
 from mademos.training.loggers import CsvLogger, WandbLogger
 from mademos.training.plots import connection_grid, learning_curve, read_metrics
-from mademos.training.policies import ACTION_MODES, make_actor_critic
+from mademos.training.policies import make_actor_critic
+from mademos.training.run_dir import RunDir
 from mademos.training.stop_signals import StopRequest
 from mademos.training.train_config import COMPILE_MIN_ITERATIONS, RunRecord, TrainConfig
 
@@ -59,7 +57,20 @@ def make_env(
         seed=config.runner.seed,
         name=Path(config.env_name).stem,
     )
-    return BatchedMultiAgentEnv(env, ACTION_MODES[config.algo])
+    return BatchedMultiAgentEnv(env, algorithm(config.algo).action_mode)
+
+
+def collector_state(payload: dict[str, Any]) -> dict[str, Any]:
+    """The collector's state in a checkpoint; checkpoints written before the collector kept
+    its own held it as `obs` and `episodes`."""
+    if "collector" in payload or "obs" not in payload:
+        return payload["collector"]
+    episodes = payload["episodes"]
+    return {
+        "obs": payload["obs"],
+        "episode_returns": episodes["returns"],
+        "episode_lengths": episodes["lengths"],
+    }
 
 
 class Trainer:
@@ -75,12 +86,13 @@ class Trainer:
     def __init__(self, config: TrainConfig, run_dir: Path, resume: bool = False):
         if not resume:
             config = dataclasses.replace(config, record=RunRecord.now())
-        self.config, self.run_dir = config, Path(run_dir)
+        self.config, self.run_dir, self.files = config, Path(run_dir), RunDir(run_dir)
         r = config.runner
         if r.torch_threads:
             torch.set_num_threads(r.torch_threads)
         torch.manual_seed(r.seed)
         self.device = pick_device(r.device)
+        self.algorithm = algorithm(config.algo)
         self.env = make_env(config)
         self.actor_critic = make_actor_critic(config, self.env).to(self.device)
         steps = config.ppo.steps_per_env
@@ -88,7 +100,9 @@ class Trainer:
         self.iterations = -(-r.total_steps // self.batch_steps)
         self.bfloat16 = use_bfloat16(r.precision, self.device)
         compiled = r.compile and self.iterations >= COMPILE_MIN_ITERATIONS
-        self.ppo = PPO(self.actor_critic, config.ppo, self.bfloat16, compiled)
+        self.ppo = PPO(
+            self.actor_critic, config.ppo, self.algorithm.extra_loss, self.bfloat16, compiled
+        )
         self.generator = torch.Generator().manual_seed(r.seed)
         self.storage = RolloutStorage(
             steps,
@@ -107,19 +121,20 @@ class Trainer:
             self.bfloat16,
             compiled,
             r.rollout_threads,
+            self.algorithm.connection_meter(self.actor_critic.actor, config.ppo.demos_p),
         )
         self.iteration = 0
-        self.checkpoints = self.run_dir / "checkpoints"
-        self.metrics = CsvLogger(self.run_dir / "metrics.csv")
+        self.metrics = CsvLogger(self.files.metrics_path)
         self.wandb_id: str | None = None
         self.stopped = False  # train() returned early on a stop request
         if resume:
-            last = self.checkpoints / "last.pt"
+            last = self.files.checkpoint("last")
             self._restore(checkpoint.load(last), last)
         else:
-            self._create_run_dir()
+            self.files.create()
             self.collector.reset(r.seed)
-        self._write_record()  # on resume too: a --set given then changes what the run is
+        # on resume too: a --set given then changes what the run is
+        self.files.write_config(to_dict(self.config))
         self.wandb = (
             WandbLogger(self.run_dir, self.run_dir.name, to_dict(config), self.wandb_id)
             if r.logger == "wandb"
@@ -129,21 +144,6 @@ class Trainer:
             self.wandb_id = self.wandb.run_id
         if not resume:
             self.save()  # iteration 0: a run stopped before its first save still resumes
-
-    def _create_run_dir(self) -> None:
-        if self.run_dir.exists() and not self.run_dir.is_dir():
-            raise MademosError(f"run directory {self.run_dir} is a file")
-        try:
-            self.run_dir.mkdir(parents=True, exist_ok=True)
-        except OSError as err:
-            raise MademosError(
-                f"cannot create run directory {self.run_dir}: {err.strerror}"
-            ) from None
-
-    def _write_record(self) -> None:
-        """config.yaml: the whole resolved config, written through a temporary file."""
-        with atomic_open(self.run_dir / "config.yaml") as handle:
-            handle.write(yaml.safe_dump(to_dict(self.config), sort_keys=False))
 
     # -- the loop ------------------------------------------------------------------------------
 
@@ -224,24 +224,14 @@ class Trainer:
             "optimizer": self.ppo.optimizer.state_dict(),
             "learning_rate": self.ppo.learning_rate,
             "env": self.env.env.state_dict(),
-            "obs": self.collector.obs,
-            "episodes": {
-                "returns": self.collector.episodes.returns,
-                "lengths": self.collector.episodes.lengths,
-            },
+            "collector": self.collector.state_dict(),
             "torch_rng": torch.get_rng_state(),
             "generator": self.generator.get_state(),
             "wandb_id": self.wandb_id,
         }
-        path = self.checkpoints / f"iter_{self.iteration:06d}.pt"
-        checkpoint.save_atomic(payload, path)
-        tmp = self.checkpoints / ".last.pt.copy"
-        shutil.copyfile(path, tmp)
-        tmp.replace(self.checkpoints / "last.pt")
-        kept = sorted(self.checkpoints.glob("iter_*.pt"))
-        for old in kept[: -self.config.runner.keep_checkpoints]:
-            old.unlink()
-        return path
+        return self.files.save_checkpoint(
+            payload, self.iteration, self.config.runner.keep_checkpoints
+        )
 
     def _restore(self, payload: dict[str, Any], path: Path) -> None:
         with checkpoint.reading(path):
@@ -249,9 +239,7 @@ class Trainer:
             self.ppo.optimizer.load_state_dict(payload["optimizer"])
             self.ppo.learning_rate = payload["learning_rate"]
             self.env.env.load_state_dict(payload["env"])
-            self.collector.obs = payload["obs"]
-            self.collector.episodes.returns[:] = payload["episodes"]["returns"]
-            self.collector.episodes.lengths[:] = payload["episodes"]["lengths"]
+            self.collector.load_state_dict(collector_state(payload))
             torch.set_rng_state(payload["torch_rng"])
             self.generator.set_state(payload["generator"])
         self.iteration = int(payload["iteration"])
@@ -261,16 +249,14 @@ class Trainer:
     # -- plots ---------------------------------------------------------------------------------
 
     def make_plots(self) -> None:
-        metrics = read_metrics(self.run_dir / "metrics.csv")
-        plots = self.run_dir / "plots"
-        plots.mkdir(exist_ok=True)
+        metrics = read_metrics(self.files.metrics_path)
         label = f"{self.config.algo} on {self.config.env_name}"
-        learning_curve({label: metrics}, plots / "learning_curve.png", title=label)
-        if isinstance(self.actor_critic.actor, DemosActor):
+        learning_curve({label: metrics}, self.files.plot("learning_curve.png"), title=label)
+        if self.algorithm.measures_connections:
             connection_grid(
                 metrics,
                 self.actor_critic.actor.agents,
-                plots / "connection_strength.png",
+                self.files.plot("connection_strength.png"),
                 self.config.connection_threshold,
             )
 

@@ -13,6 +13,7 @@ import torch
 from mademos.algos import ppo as ppo_module
 from mademos.algos.actors import CentralizedActor, DemosActor
 from mademos.algos.critic import Critic
+from mademos.algos.demos import decentralization_loss
 from mademos.algos.ppo import (
     PPO,
     ActorCritic,
@@ -22,6 +23,7 @@ from mademos.algos.ppo import (
     surrogate_loss,
     value_loss,
 )
+from mademos.algos.registry import DECENTRALIZATION, algorithm
 from mademos.algos.storage import RolloutStorage
 from mademos.training import train_config
 from mademos.training.trainer import Trainer
@@ -142,7 +144,7 @@ def test_the_edges_of_the_valid_ranges_are_accepted():
 
 
 def test_actor_critic_normalizes_observations_and_states_separately():
-    actor = CentralizedActor(3, ["A"], 2, hidden=(4,))
+    actor = CentralizedActor({"A": [0, 1, 2]}, {"A": [0, 1]}, 3, 2, hidden=(4,))
     policy = ActorCritic(actor, Critic(2, (4,)), obs_dim=3, state_dim=2)
     obs, states = torch.randn(50, 3) * 4 + 2, torch.randn(50, 2) - 7
     policy.update_normalizers(obs, states)
@@ -185,7 +187,7 @@ def test_compiled_update_matches_eager():
     results = []
     for compiled in (False, True):
         policy, storage = tiny_update_setup()
-        ppo = PPO(policy, PPOConfig(epochs=2, minibatches=2), compiled=compiled)
+        ppo = PPO(policy, PPOConfig(epochs=2, minibatches=2), DECENTRALIZATION, compiled=compiled)
         losses = ppo.update(storage, torch.Generator().manual_seed(0))
         results.append((losses, [p.detach().clone() for p in policy.parameters()]))
         assert ppo.minibatch_losses.compiled is compiled
@@ -249,20 +251,21 @@ def scaled_outputs(policy, factor=50.0):
 
 def test_total_loss_combines_the_terms_with_their_signs_and_weights():
     policy, _ = tiny_update_setup()
-    ppo = PPO(policy, PPOConfig(demos_lambda=0.4, **COEFS))
+    config = PPOConfig(demos_lambda=0.4, **COEFS)
     terms = {"surrogate": 1.5, "value": 2.0, "entropy": 3.0, "kl": 9.0}
     rl = 1.5 + 0.7 * 2.0 - 0.3 * 3.0  # the KL is logged, never optimized
     terms = {name: torch.tensor(value) for name, value in terms.items()}
-    assert float(ppo.total_loss(terms)) == pytest.approx(rl)
+    assert float(PPO(policy, config).total_loss(terms)) == pytest.approx(rl)
     terms["decentralization"] = torch.tensor(5.0)
-    assert float(ppo.total_loss(terms)) == pytest.approx(rl + 0.4 * 5.0)
+    demos = PPO(policy, config, DECENTRALIZATION)
+    assert float(demos.total_loss(terms)) == pytest.approx(rl + 0.4 * 5.0)
 
 
 @pytest.mark.parametrize("p", [2.0, 3.0])
 def test_demos_losses_match_a_hand_computation_on_one_minibatch(p):
     policy, storage = tiny_update_setup()
     scaled_outputs(policy)
-    ppo = PPO(policy, PPOConfig(demos_lambda=0.4, demos_p=p, **COEFS))
+    ppo = PPO(policy, PPOConfig(demos_lambda=0.4, demos_p=p, **COEFS), DECENTRALIZATION)
     batch = first_minibatch(storage)
     terms = ppo.minibatch_losses(batch)
     expected = hand_terms(policy, batch, clip=0.25, p=p)
@@ -282,7 +285,7 @@ def test_demos_losses_match_a_hand_computation_on_one_minibatch(p):
 def test_without_lambda_demos_has_no_decentralization_term():
     policy, storage = tiny_update_setup()
     scaled_outputs(policy)
-    ppo = PPO(policy, PPOConfig(demos_lambda=0.0, **COEFS))
+    ppo = PPO(policy, PPOConfig(demos_lambda=0.0, **COEFS), DECENTRALIZATION)
     batch = first_minibatch(storage)
     terms = ppo.minibatch_losses(batch)
     assert "decentralization" not in terms
@@ -291,10 +294,14 @@ def test_without_lambda_demos_has_no_decentralization_term():
     assert float(ppo.total_loss(terms).detach()) == pytest.approx(rl, rel=1e-4, abs=1e-6)
 
 
-def test_a_centralized_actor_has_no_decentralization_term_whatever_lambda():
-    actor = CentralizedActor(5, ["A", "B"], 3, hidden=(16, 8))
+@pytest.mark.parametrize("name", ["ppo", "mappo"])
+def test_the_baselines_have_no_decentralization_term_whatever_lambda(name):
+    entry = algorithm(name)
+    actor = entry.make_actor(
+        {"A": [0, 1, 2], "B": [3, 4]}, {"A": [0], "B": [1, 2]}, 5, 3, (16, 8), 1.0
+    )
     policy, storage = tiny_update_setup(actor=actor)
-    ppo = PPO(policy, PPOConfig(demos_lambda=0.4))
+    ppo = PPO(policy, PPOConfig(demos_lambda=0.4), entry.extra_loss)
     terms = ppo.minibatch_losses(first_minibatch(storage))
     assert set(terms) == {"surrogate", "value", "entropy", "kl"}
 
@@ -303,9 +310,7 @@ def off_branch_norm(policy, storage):
     with torch.no_grad():
         obs = storage.obs.reshape(-1, storage.obs.shape[-1])
         return float(
-            ppo_module.decentralization_loss(
-                policy.actor.branch_outputs(obs), policy.actor.branch_motors
-            )
+            decentralization_loss(policy.actor.branch_outputs(obs), policy.actor.branch_motors)
         )
 
 
@@ -315,7 +320,7 @@ def test_an_update_with_a_large_lambda_shrinks_the_off_branch_outputs(lam):
     scaled_outputs(policy)
     before = off_branch_norm(policy, storage)
     config = PPOConfig(demos_lambda=lam, desired_kl=0.0, learning_rate=3e-3, epochs=4)
-    PPO(policy, config).update(storage, torch.Generator().manual_seed(0))
+    PPO(policy, config, DECENTRALIZATION).update(storage, torch.Generator().manual_seed(0))
     after = off_branch_norm(policy, storage)
     if lam:
         assert after < 0.8 * before  # J_de dominates: off-branch outputs pulled to zero

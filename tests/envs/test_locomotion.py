@@ -10,7 +10,7 @@ import pytest
 
 from mademos import ConfigError
 from mademos.envs import make, registered
-from mademos.envs.locomotion import quat_to_matrix
+from mademos.envs.kinematics import quat_to_matrix
 
 FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
@@ -92,7 +92,7 @@ def test_commands_add_a_global_category():
     obs, _ = env.reset()
     assert obs.shape == (2, 44)
     assert len(env.layout.branch_index["FL_leg"]) == 5 + 9 + 3
-    np.testing.assert_allclose(obs[:, -3:], env.command)
+    np.testing.assert_allclose(obs[:, -3:], env.commands.values)
     env.close()
 
 
@@ -114,7 +114,7 @@ def test_reset_by_index_leaves_others_alone(quadruped):
         quadruped.step(np.full((4, 12), 0.5))
     before = quadruped.sim.state.copy()
     quadruped.reset_robots(np.array([1]))
-    assert quadruped.episode_step[1] == 0 and quadruped.episode_step[0] == 5
+    assert quadruped.episode.episode_step[1] == 0 and quadruped.episode.episode_step[0] == 5
     np.testing.assert_array_equal(quadruped.sim.state[[0, 2, 3]], before[[0, 2, 3]])
     assert quadruped.sim.view("qpos", np.array([1]))[0, 2] == pytest.approx(quadruped.home_height)
 
@@ -132,7 +132,7 @@ def test_timeout_truncates_and_autoresets_with_final_obs():
     # the final state describes the same last step as the final observation
     np.testing.assert_array_equal(info["final_state"][:, :41], info["final_obs"])
     np.testing.assert_array_equal(env.state()[:, :41], obs)  # and the state follows the reset
-    assert (env.episode_step == 0).all()
+    assert (env.episode.episode_step == 0).all()
     np.testing.assert_allclose(obs[:, 3:5], [[0.0, 1.0]] * 2, atol=1e-6)  # new episode's clock
     env.close()
 
@@ -160,13 +160,13 @@ def test_motor_stuck_holds_the_joint_whatever_the_command():
     actions = np.tile(env.action_high, (2, 1))
     for _ in range(25):
         env.step(actions)
-    q, _ = env._joints()
+    q, _ = env.kinematics.joints()
     assert q[:, m] == pytest.approx(-2.0, abs=0.05)
     assert q[0, m + 3] > env.default_pose[m + 3] + 0.2  # other knees follow the command
     env.clear_malfunctions()
     for _ in range(25):
         env.step(actions)
-    assert env._joints()[0][0, m] > -1.3
+    assert env.kinematics.joints()[0][0, m] > -1.3
     env.close()
 
 
@@ -265,13 +265,13 @@ def test_any_urdf_on_the_terrain_env(write_urdf):
 def test_random_commands_are_resampled_on_schedule():
     env = make("quadruped_flat", num_envs=8, seed=0, commands={"random": True, "resample_s": 0.04})
     env.reset(seed=0)
-    first = env.command.copy()
+    first = env.commands.values.copy()
     env.step(zeros(env))
-    np.testing.assert_array_equal(env.command, first)  # 1 step: not yet due
+    np.testing.assert_array_equal(env.commands.values, first)  # 1 step: not yet due
     env.step(zeros(env))
-    assert not np.allclose(env.command, first)  # 2 steps = 0.04 s: resampled
+    assert not np.allclose(env.commands.values, first)  # 2 steps = 0.04 s: resampled
     low, high = env.config.commands.vx_range
-    assert ((env.command[:, 0] >= low) & (env.command[:, 0] <= high)).all()
+    assert ((env.commands.values[:, 0] >= low) & (env.commands.values[:, 0] <= high)).all()
     env.close()
 
 
@@ -279,7 +279,7 @@ def test_reset_can_start_every_robot_on_one_terrain_row():
     env = make("quadruped_terrain", num_envs=6, seed=0, terrain={"levels": 3, "tile_size": 4.0})
     env.reset(seed=0, options={"terrain_level": 2})
     assert env.curriculum.levels.tolist() == [2] * 6
-    np.testing.assert_allclose(env.origins, env.terrain.origins[2, env.curriculum.types])
+    np.testing.assert_allclose(env.episode.origins, env.terrain.origins[2, env.curriculum.types])
     with pytest.raises(ValueError, match=r"terrain_level must be in 0\.\.2, got 3"):
         env.reset(seed=0, options={"terrain_level": 3})
     env.close()
@@ -445,22 +445,89 @@ def test_the_curriculum_sees_how_far_a_robot_walked_before_its_reset():
     env = small_terrain(["slope_up", "rough"], levels=3, level=1)
     # robot 0 "walked" 3 m (more than half a tile: up); robot 1 stayed at its start, far short
     # of half its commanded distance: down
-    xy = env.origins[0, :2] + [0.0, 3.0]
+    xy = env.episode.origins[0, :2] + [0.0, 3.0]
     qpos = env.sim.slices["qpos"].start
     env.sim.state[0, qpos : qpos + 2] = xy
     env.sim.state[0, qpos + 2] = env.terrain.height_at(xy[None])[0] + env.home_height + 0.05
-    env.episode_step[:] = env.max_episode_steps - 1
+    env.episode.episode_step[:] = env.max_episode_steps - 1
     _, _, _, truncated, info = env.step(zeros(env))
     assert truncated.all()
     assert env.curriculum.levels.tolist() == [2, 0]
     np.testing.assert_array_equal(info["terrain_level"], [2.0, 0.0])
-    np.testing.assert_allclose(env.origins, env.terrain.origins[[2, 0], env.curriculum.types])
+    np.testing.assert_allclose(
+        env.episode.origins, env.terrain.origins[[2, 0], env.curriculum.types]
+    )
     env.close()
 
 
 def test_a_saved_state_with_other_sensors_is_refused(quadruped):
     quadruped.reset(seed=0)
     state = quadruped.state_dict()
-    state["sensordata"] = state["sensordata"][:, :-12]  # as saved before the torque sensors
+    state["sim"]["sensordata"] = state["sim"]["sensordata"][:, :-12]  # before torque sensors
     with pytest.raises(ValueError, match="sensor values per robot"):
         quadruped.load_state_dict(state)
+
+
+RESUMED = {
+    "terrain": {"levels": 3, "tile_size": 4.0},
+    "commands": {"random": True, "resample_s": 0.1},
+    "domain_rand": {"variants": 2, "push_interval_s": 0.1},
+}
+
+
+def stepped(env, steps, seed):
+    rng = np.random.default_rng(seed)
+    for _ in range(steps):
+        obs, *_ = env.step(rng.normal(0.0, 0.5, size=env.action_space.shape))
+    return obs
+
+
+def test_a_loaded_state_continues_exactly_with_every_part_in_play():
+    """Random commands, variants, pushes, the curriculum and both malfunctions all evolve;
+    an env loaded from the state of another steps on identically."""
+    first = make("quadruped_terrain", num_envs=4, seed=0, **RESUMED)
+    first.reset(seed=0)
+    first.motor_stuck("FL_calf_joint", -1.2)
+    first.motor_noise("RR_thigh_joint", 0.1)
+    stepped(first, 30, seed=1)
+    state = first.state_dict()
+    assert set(state) == {"sim", "rng", *first.parts()}
+    assert set(first.parts()) == {
+        "episode", "commands", "randomization", "malfunctions", "curriculum"
+    }  # fmt: skip
+    second = make("quadruped_terrain", num_envs=4, seed=5, **RESUMED)
+    second.reset(seed=5)
+    second.load_state_dict(state)
+    np.testing.assert_array_equal(stepped(second, 30, seed=2), stepped(first, 30, seed=2))
+    assert second.malfunctions.stuck.sum() == 1
+    first.close()
+    second.close()
+
+
+def test_a_state_saved_before_the_env_had_parts_still_loads():
+    env = make("quadruped_terrain", num_envs=3, seed=0, **RESUMED)
+    env.reset(seed=0)
+    env.motor_stuck("FL_calf_joint", -1.2)
+    stepped(env, 5, seed=1)
+    state = env.state_dict()
+    episode, randomization = state["episode"], state["randomization"]
+    flat = {  # how checkpoints before the parts held it
+        "sim_state": state["sim"]["state"],
+        "sensordata": state["sim"]["sensordata"],
+        **episode,
+        "command": state["commands"]["values"],
+        "randomized": randomization["drawn"],
+        "variant": randomization["variant"],
+        "variant_friction": randomization["friction"],
+        "variant_mass": randomization["mass"],
+        "obs_noise": state["malfunctions"]["noise"],
+        "stuck_motors": state["malfunctions"]["stuck"],
+        "stuck_angle": state["malfunctions"]["angle"],
+        "levels": state["curriculum"]["levels"],
+        "rng": state["rng"],
+    }
+    other = make("quadruped_terrain", num_envs=3, seed=4, **RESUMED)
+    other.load_state_dict(flat)
+    np.testing.assert_array_equal(stepped(other, 5, seed=2), stepped(env, 5, seed=2))
+    env.close()
+    other.close()

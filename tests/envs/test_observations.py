@@ -82,7 +82,7 @@ def test_every_group_of_the_global_observation_sits_where_the_layout_says(steppe
     phase = 2 * np.pi * 3 * env.dt / env.config.gait.period  # the clock after 3 steps
     for i in range(2):
         data = mj_data(env, i)
-        q, qd = data.qpos[env.qpos_ids], data.qvel[env.qvel_ids]
+        q, qd = data.qpos[env.kinematics.qpos_ids], data.qvel[env.kinematics.qvel_ids]
         got = {name: obs[i, part] for name, part in slices.items()}
         base_to_world = data.xmat[1].reshape(3, 3)
         np.testing.assert_allclose(got["gravity"], base_to_world.T @ [0, 0, -1], atol=1e-6)
@@ -90,7 +90,7 @@ def test_every_group_of_the_global_observation_sits_where_the_layout_says(steppe
         np.testing.assert_allclose(got["joint_pos"], q - env.default_pose, atol=1e-6)
         np.testing.assert_allclose(got["joint_vel"], qd * env.config.dof_vel_scale, atol=1e-6)
         np.testing.assert_allclose(got["last_action"], clipped[i], atol=1e-6)
-        np.testing.assert_allclose(got["command"], env.command[i], atol=1e-6)
+        np.testing.assert_allclose(got["command"], env.commands.values[i], atol=1e-6)
 
 
 def test_each_agent_sees_its_own_joints_and_the_shared_groups(stepped):

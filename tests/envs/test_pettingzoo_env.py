@@ -90,7 +90,7 @@ def test_the_last_observation_of_an_episode_is_its_true_final_one(mode):
             np.testing.assert_array_equal(obs[agent], expected[0, index])
     assert all(truncations.values())
     # ... and not the observation of the next episode, which the batched env already holds
-    after_reset = env.batched.split(env.batched.env.obs)
+    after_reset = env.batched.split(env.batched.env.episode.obs)
     for agent in env.possible_agents:
         assert not np.allclose(obs[agent], after_reset[agent][0])
     env.close()

@@ -1,9 +1,13 @@
-"""The env registry: registered configs, and another robot put into a registered env."""
+"""The env registry: registered configs, another robot put into a registered env, and env
+YAML files that restate no default."""
 
 from __future__ import annotations
 
-from mademos.envs.config import GaitConfig, RewardConfig, TerminationConfig
-from mademos.envs.registry import env_config
+import pytest
+
+from mademos.config import load_yaml, merge, to_dict
+from mademos.envs.config import EnvConfig, GaitConfig, RewardConfig, TerminationConfig
+from mademos.envs.registry import env_config, env_config_dir, load_env_dict
 
 TWO_LEGS = [
     ("l_hip", "revolute", "base", "l_thigh"),
@@ -31,3 +35,33 @@ def test_another_robot_drops_the_env_robot_specific_sections(write_urdf):
     assert config.terrain.max_step == 0.08 and config.domain_rand.variants == 8
     assert config.commands.forward_velocity == 0.3
     assert env_config("terrain", {"urdf": path}) == env_config("_terrain", {"robot": path})
+
+
+def restated(data, under, path=""):
+    """The dotted keys of `data` whose value is already the one in `under`."""
+    found = []
+    for key, value in data.items():
+        below = under.get(key) if isinstance(under, dict) else None
+        if isinstance(value, dict) and value and isinstance(below, dict):
+            found += restated(value, below, f"{path}{key}.")
+        elif key in under and below == value:
+            found.append(f"{path}{key}")
+    return found
+
+
+def test_restated_finds_a_value_equal_to_the_one_beneath_and_only_that():
+    under = {"robot": "quadruped", "gait": {"period": 0.5, "duty": 0.5}, "terrain": None}
+    data = {"robot": "quadruped", "gait": {"period": 0.8, "duty": 0.5}, "terrain": {}}
+    assert restated(data, under) == ["robot", "gait.duty"]
+
+
+@pytest.mark.parametrize("path", sorted(env_config_dir().glob("*.yaml")), ids=lambda p: p.stem)
+def test_env_yaml_holds_only_differences_from_what_it_extends(path):
+    """Defaults live in the dataclasses; a file says only what its env changes in them or in
+    the env it extends."""
+    data = load_yaml(path)
+    parent = data.pop("extends", None)
+    under = to_dict(EnvConfig())
+    if parent is not None:
+        under = merge(under, load_env_dict(parent))
+    assert restated(data, under) == []

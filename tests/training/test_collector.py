@@ -9,11 +9,10 @@ import numpy as np
 import pytest
 import torch
 
-from mademos.algos.demos import connection_strength, motor_strength
+from mademos.algos.demos import connection_column, connection_strength, motor_strength
 from mademos.training import train_config
 from mademos.training import trainer as trainer_module
 from mademos.training.collector import EpisodeTracker, gaussian_log_prob
-from mademos.training.plots import connection_column
 from mademos.training.trainer import Trainer
 
 
@@ -69,7 +68,7 @@ def test_compiled_rollout_step_matches_eager(tmp_path, monkeypatch):
     # the normalizer updates (count included) happen inside the compiled graph too
     for name, value in trainer.actor_critic.state_dict().items():
         torch.testing.assert_close(value, eager_normalizers[name], msg=name)
-    for field in ("obs", "states", "means", "actions", "log_probs", "strength"):
+    for field in ("obs", "states", "means", "actions", "log_probs", "connections"):
         torch.testing.assert_close(
             getattr(compiled, field), getattr(eager, field), rtol=1e-2, atol=1e-3, msg=field
         )
@@ -132,7 +131,7 @@ def test_a_diverged_robot_is_counted_apart_and_not_bootstrapped(tmp_path, monkey
     def step_with_faults(actions):
         if len(raw_rewards) == 5:
             env.env.sim.state[3, env.env.sim.slices["qvel"]] = np.nan  # robot 3 diverges
-            env.env.episode_step[4] = env.env.max_episode_steps - 1  # robot 4 times out
+            env.env.episode.episode_step[4] = env.env.max_episode_steps - 1  # robot 4 times out
         result = step(actions)
         raw_rewards.append(result[1][env.agents[0]])
         return result
@@ -213,10 +212,11 @@ def test_the_policy_step_samples_around_the_actor_mean(tmp_path):
     normal = torch.distributions.Normal(means, std)
     torch.testing.assert_close(step.log_probs, normal.log_prob(step.actions).sum(dim=-1))
     p = trainer.config.ppo.demos_p
+    strength, motors = step.connections
     torch.testing.assert_close(
-        step.strength, connection_strength(outputs, policy.actor.branch_motors, p)
+        strength, connection_strength(outputs, policy.actor.branch_motors, p)
     )
-    torch.testing.assert_close(step.motor_strength, motor_strength(outputs))
+    torch.testing.assert_close(motors, motor_strength(outputs))
 
 
 def test_a_timeout_is_bootstrapped_with_the_critic_on_the_final_state(tmp_path, monkeypatch):
@@ -231,7 +231,7 @@ def test_a_timeout_is_bootstrapped_with_the_critic_on_the_final_state(tmp_path, 
         faulty = len(raw_rewards) == 5
         if faulty:
             env.env.sim.state[3, env.env.sim.slices["qvel"]] = np.nan
-            env.env.episode_step[[4, 5]] = env.env.max_episode_steps - 1
+            env.env.episode.episode_step[[4, 5]] = env.env.max_episode_steps - 1
         result = step(actions)
         _, rewards, terminations, truncations, infos = result
         if faulty:

@@ -39,7 +39,7 @@ def test_a_run_keeps_its_env_when_the_registry_changes(finished_run, tmp_path, m
     run = load_run(finished_run("ppo"))
     env = run.make_env(2, view="robots")
     env.reset(seed=0)
-    assert env.command[:, 0].tolist() == [0.6, 0.6]  # what it trained on
+    assert env.commands.values[:, 0].tolist() == [0.6, 0.6]  # what it trained on
     env.close()
 
 

@@ -51,7 +51,7 @@ def assert_same_parameters(run_a, run_b):
     b = load(run_b / "checkpoints" / "last.pt")
     for name, tensor in a["policy"].items():
         assert torch.equal(tensor, b["policy"][name]), name
-    assert (a["env"]["sim_state"] == b["env"]["sim_state"]).all()
+    assert (a["env"]["sim"]["state"] == b["env"]["sim"]["state"]).all()
 
 
 def signal_after(calls: int, number=signal.SIGINT):

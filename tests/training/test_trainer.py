@@ -309,7 +309,7 @@ def test_a_failing_logger_never_stops_training(tmp_path, monkeypatch):
             "ppo.minibatches 1000 is more than the rollout's 384 samples",
         ),
         (["--set", "actor_hidden=[256, 0]"], "actor_hidden must be a non-empty list"),
-        (["--resume", "/nonexistent/run"], "not a run directory (no config.yaml)"),
+        (["--resume", "/nonexistent/run"], "not a mademos run directory (no config.yaml)"),
     ],
 )
 def test_bad_configs_fail_clearly_before_any_work(args, message, tmp_path, capsys):
@@ -427,6 +427,17 @@ def test_a_run_directory_that_is_a_file_or_cannot_be_made_is_one_clear_line(tmp_
     assert f"cannot create run directory {afile / 'run'}" in capsys.readouterr().err
 
 
+def flattened(state, prefix=""):
+    """A nested state dict as {"part.key": value}."""
+    flat = {}
+    for key, value in state.items():
+        if isinstance(value, dict) and key != "rng":
+            flat.update(flattened(value, f"{prefix}{key}."))
+        else:
+            flat[f"{prefix}{key}"] = value
+    return flat
+
+
 def test_same_seed_same_run_bit_for_bit(tmp_path):
     # 0.3 s episodes: every robot resets in every iteration, so the env's generator, resets
     # and episode statistics are part of what must repeat
@@ -444,8 +455,10 @@ def test_same_seed_same_run_bit_for_bit(tmp_path):
     assert all(float(row["episodes"]) > 0 for row in results[0])
     a, b = (t.actor_critic.state_dict() for t in trainers)
     assert all(torch.equal(a[name], b[name]) for name in a)
-    for key, value in trainers[0].env.env.state_dict().items():
-        np.testing.assert_array_equal(value, trainers[1].env.env.state_dict()[key], err_msg=key)
+    states = [flattened(t.env.env.state_dict()) for t in trainers]
+    assert states[0].keys() == states[1].keys()
+    for key, value in states[0].items():
+        np.testing.assert_array_equal(value, states[1][key], err_msg=key)
     other = Trainer(config("demos", iterations=1, **{**short, "runner.seed": 1}), tmp_path / "c")
     assert other.run_iteration()["reward"] != float(results[0][0]["reward"])
     other.close()

@@ -1,0 +1,87 @@
+"""Motor malfunctions for robustness tests: a motor whose sensors are noisy, or one stuck at
+an angle whatever it is commanded (held by a joint equality in MuJoCo, `builder.STUCK_PREFIX`).
+A malfunction applies to every robot of the env.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from mademos.envs.builder import STUCK_PREFIX
+from mademos.envs.sim import BatchedSim
+
+
+class Malfunctions:
+    """The malfunctioning motors of an env.
+
+    Args:
+        motors: the n motor names.
+        sim: the batched simulator whose stuck-joint equalities this switches.
+
+    Attributes:
+        noise: [n] std of the noise on each motor's observed position and velocity.
+        stuck: [n] bool, motors held at `angle`.
+        angle: [n] the angle [rad] a stuck motor is held at.
+    """
+
+    def __init__(self, motors: Sequence[str], sim: BatchedSim):
+        self.motors, self.sim = list(motors), sim
+        n = len(self.motors)
+        self.noise = np.zeros(n)
+        self.stuck = np.zeros(n, dtype=bool)
+        self.angle = np.zeros(n)
+
+    def index(self, motor: str) -> int:
+        if motor not in self.motors:
+            raise ValueError(f"unknown motor '{motor}'; motors: {', '.join(self.motors)}")
+        return self.motors.index(motor)
+
+    def add_noise(self, motor: str, sigma: float) -> None:
+        """Gaussian noise of std `sigma` on that motor's observed position and velocity."""
+        if sigma < 0:
+            raise ValueError(f"noise sigma must be non-negative, got {sigma}")
+        self.noise[self.index(motor)] = sigma
+
+    def stick(self, motor: str, angle: float) -> None:
+        """Holds that joint at `angle` [rad]."""
+        index = self.index(motor)
+        self.angle[index], self.stuck[index] = angle, True
+        self._hold(index)
+
+    def clear(self) -> None:
+        """No noise and no stuck motor."""
+        self.noise[:] = 0.0
+        self.stuck[:] = False
+        for index in range(len(self.motors)):
+            self._hold(index)
+
+    def _hold(self, index: int) -> None:
+        held = bool(self.stuck[index])
+        self.sim.set_equality(f"{STUCK_PREFIX}{self.motors[index]}", held, float(self.angle[index]))
+
+    def held_targets(self, targets: np.ndarray) -> np.ndarray:
+        """Position targets [N, n] with the stuck motors' replaced by their angles (in place)."""
+        if self.stuck.any():
+            targets[:, self.stuck] = self.angle[self.stuck]
+        return targets
+
+    def observed(
+        self, q: np.ndarray, qd: np.ndarray, rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Joint positions and velocities [K, n] as the noisy sensors report them."""
+        if not self.noise.any():
+            return q, qd
+        return q + rng.normal(size=q.shape) * self.noise, qd + rng.normal(
+            size=qd.shape
+        ) * self.noise
+
+    def state_dict(self) -> dict[str, Any]:
+        return {"noise": self.noise.copy(), "stuck": self.stuck.copy(), "angle": self.angle.copy()}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.noise[:], self.stuck[:], self.angle[:] = state["noise"], state["stuck"], state["angle"]
+        for index in range(len(self.motors)):
+            self._hold(index)

@@ -1,0 +1,47 @@
+"""What `LocomotionEnv.step` reports besides observations and rewards (N robots, K of them
+finished this step, D observation, S privileged state). The collector, evaluation and the
+multi-agent and PettingZoo views read it; it is a dict, as Gymnasium's vector envs' infos are.
+"""
+
+from __future__ import annotations
+
+from typing import TypedDict
+
+import numpy as np
+
+
+class EveryStepInfo(TypedDict):
+    """The keys of `StepInfo` present in every step."""
+
+    reward_terms: dict[str, np.ndarray]
+    forward_velocity: np.ndarray
+    target_velocity: np.ndarray
+    fell: np.ndarray
+    diverged: np.ndarray
+    episode_length: np.ndarray
+
+
+class StepInfo(EveryStepInfo, total=False):
+    """One step's info of N robots.
+
+    Keys:
+        reward_terms: term name -> [N] its weighted value in this step's reward.
+        forward_velocity: [N] base-frame forward velocity [m/s].
+        target_velocity: [N] the commanded forward velocity [m/s].
+        fell: [N] bool, fallen (tilted, too low or a terminal contact); the episode is
+            terminated unless the robot diverged.
+        diverged: [N] bool, the simulation went unstable and the robot was reset; the episode
+            is truncated.
+        episode_length: [N] control steps of the episode so far (at its end, for finished
+            robots).
+        done_ids: [K] robots whose episode ended (present only when K > 0); they have already
+            been reset.
+        final_obs: [K, D] their last observation before the reset.
+        final_state: [K, S] their last privileged state before the reset.
+        terrain_level: [N] curriculum row of each robot (envs with a terrain curriculum).
+    """
+
+    done_ids: np.ndarray
+    final_obs: np.ndarray
+    final_state: np.ndarray
+    terrain_level: np.ndarray
