@@ -172,6 +172,10 @@ class EnvConfig:
         robot: a bundled robot name or a URDF path.
         branches: optional branch override (name -> joints).
         feet: optional foot links (default: leaves of leg branches).
+        default_angles: the standing pose, motor -> angle [rad] (others: 0 clipped into the
+            joint range); for a bundled robot, resolving an env fills in its pose file's
+            angles under these, so that a run records the pose it trained from.
+        base_height: the base's starting height [m] (None: derived from the model).
         episode_length_s: episode length [s] (paper: 20 s).
         dof_vel_scale: joint velocities are observed times this.
         terrain: heightfield terrain, or None for a flat plane.
@@ -181,6 +185,8 @@ class EnvConfig:
     robot: str = "quadruped"
     branches: dict[str, list[str]] | None = None
     feet: list[str] | None = None
+    default_angles: dict[str, float] | None = None
+    base_height: float | None = None
     episode_length_s: float = 20.0
     dof_vel_scale: float = 0.05
     sim: SimConfig = field(default_factory=SimConfig)

@@ -100,7 +100,13 @@ class LocomotionEnv:
         if num_envs < 1:
             raise ConfigError(f"num_envs must be at least 1, got {num_envs}")
         self.config, self.num_envs, self.name = config, num_envs, name
-        self.robot = Robot.resolve(config.robot, branches=config.branches, feet=config.feet)
+        self.robot = Robot.resolve(
+            config.robot,
+            branches=config.branches,
+            feet=config.feet,
+            default_angles=config.default_angles,
+            base_height=config.base_height,
+        )
         self.dt = config.dt
         self.substeps = config.sim.substeps
         self.max_episode_steps = round(config.episode_length_s / self.dt)

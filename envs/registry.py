@@ -10,11 +10,12 @@ from mademos.config import build, load_yaml, merge, to_dict
 from mademos.envs.config import EnvConfig, RewardConfig
 from mademos.envs.locomotion import LocomotionEnv
 from mademos.errors import ConfigError
+from mademos.robot import BUNDLED, Robot
 
 CUSTOM = "terrain"  # make("terrain", urdf=PATH): any URDF on the default terrain env
 BASE_OF_CUSTOM = "_terrain"
 # env config sections that describe one robot: dropped when an env is given another robot
-ROBOT_SPECIFIC = ("branches", "feet", "gait", "termination")
+ROBOT_SPECIFIC = ("branches", "feet", "default_angles", "base_height", "gait", "termination")
 
 
 def env_config_dir() -> Path:
@@ -52,7 +53,8 @@ def env_config(name: str, overrides: dict[str, Any] | None = None) -> EnvConfig:
     An override `robot` (or `urdf`) naming another robot than the env's drops the env's
     robot-specific sections first (`ROBOT_SPECIFIC`: they name the other robot's joints and
     links) and switches the `gait_contact` term off: the new robot has no reference gait, so
-    the style reward is `gait_pose` holding its standing pose.
+    the style reward is `gait_pose` holding its standing pose. A bundled robot's pose file
+    fills in the pose settings left unset, so that the config holds the pose it builds.
     """
     overrides = dict(overrides or {})
     urdf = overrides.pop("urdf", None)
@@ -67,8 +69,14 @@ def env_config(name: str, overrides: dict[str, Any] | None = None) -> EnvConfig:
         data["rewards"] = rewards
     # on top of the dataclass defaults, so that an override of one entry of a mapping (one
     # reward scale) keeps the others
-    data = merge(to_dict(EnvConfig()), data)
-    return build(EnvConfig, merge(data, overrides), where=f"env '{name}'")
+    data = merge(merge(to_dict(EnvConfig()), data), overrides)
+    if data["robot"] in BUNDLED:
+        pose = Robot.bundled_pose(data["robot"])
+        # an override of some angles keeps the pose file's others
+        angles = {**pose.pop("default_angles", {}), **(data.get("default_angles") or {})}
+        data.update({key: value for key, value in pose.items() if data.get(key) is None})
+        data["default_angles"] = angles
+    return build(EnvConfig, data, where=f"env '{name}'")
 
 
 def make(name: str, num_envs: int = 1, seed: int | None = None, **overrides: Any) -> LocomotionEnv:

@@ -1,4 +1,5 @@
-"""The `mademos` command line: output formats and exit status 2 on bad input."""
+"""The `mademos` command line: output formats, exit status 2 on bad input before any work, and
+what `train`, `config` and `eval` write."""
 
 from __future__ import annotations
 
@@ -7,8 +8,13 @@ import subprocess
 import sys
 
 import pytest
+import torch
 
+from mademos import ConfigError
 from mademos.cli import main
+from mademos.config import build, load_yaml
+from mademos.training import train_config
+from tests.training.runs import rows
 
 
 def test_branches_json_for_the_humanoid(capsys):
@@ -59,3 +65,108 @@ def test_bad_robot_exits_2_with_one_message(target, tmp_path):
 def test_plot_needs_run_directories(tmp_path, capsys):
     assert main(["plot", str(tmp_path), "--out", str(tmp_path / "x.png")]) == 2
     assert "not a mademos run directory (no config.yaml)" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--algo", "sac"], "invalid choice: 'sac'"),
+        (["--env", "hexapod_flat"], "unknown env 'hexapod_flat'"),
+        (["--set", "ppo.learning_rate=-1e-3"], "learning_rate must be positive"),
+        (["--set", "ppo.lerning_rate=1e-3"], "unknown key 'lerning_rate'"),
+        (["--set", "env.sim.substeps=0"], "substeps"),
+        (["--set", "env_config.terrain.min_step=0.02"], "unknown key 'env_config'"),
+        (["--set", "env=quadruped_flat"], "config.env: expected a mapping of env settings"),
+        (["--set", "env.terrain.min_step=0.5"], "need 0 <= min_step <= max_step"),
+        (["--set", "runner.precision=float16"], "precision must be one of"),
+        (["--set", "runner.rollout_threads=-1"], "rollout_threads must be at least 0"),
+        (
+            ["--num-envs", "16", "--set", "ppo.minibatches=1000"],
+            "ppo.minibatches 1000 is more than the rollout's 384 samples",
+        ),
+        (["--set", "actor_hidden=[256, 0]"], "actor_hidden must be a non-empty list"),
+        (["--resume", "/nonexistent/run"], "not a mademos run directory (no config.yaml)"),
+    ],
+)
+def test_bad_configs_fail_clearly_before_any_work(args, message, tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        code = main(["train", "--run-dir", str(tmp_path / "r"), "--steps", "100", *args])
+        raise SystemExit(code)
+    assert exit_info.value.code == 2
+    assert message in capsys.readouterr().err
+    assert not (tmp_path / "r" / "checkpoints").exists()
+
+
+@pytest.mark.skipif(torch.cuda.is_available(), reason="asks for a GPU where there is none")
+def test_asking_for_a_missing_gpu_fails_before_any_work(tmp_path, capsys):
+    code = main(["train", "--run-dir", str(tmp_path / "r"), "--set", "runner.device=cuda"])
+    assert code == 2
+    assert "runner.device is 'cuda' but no GPU is available" in capsys.readouterr().err
+    assert not (tmp_path / "r").exists()
+
+
+def test_unknown_algorithm_in_resolve():
+    with pytest.raises(ConfigError, match="unknown algorithm 'sac'"):
+        train_config.resolve("sac", "quadruped_flat")
+
+
+def test_a_run_directory_that_is_a_file_or_cannot_be_made_is_one_clear_line(tmp_path, capsys):
+    afile = tmp_path / "file"
+    afile.write_text("x")
+    quick = ["--num-envs", "4", "--steps", "96", "--env", "quadruped_flat"]
+    assert main(["train", *quick, "--run-dir", str(afile)]) == 2
+    assert f"run directory {afile} is a file" in capsys.readouterr().err
+    assert main(["train", *quick, "--run-dir", str(afile / "run")]) == 2
+    assert f"cannot create run directory {afile / 'run'}" in capsys.readouterr().err
+
+
+def test_config_file_overrides_and_is_checked(tmp_path, capsys):
+    good = tmp_path / "fast.yaml"
+    good.write_text("runner:\n  num_envs: 8\nppo:\n  epochs: 2\n")
+    cfg = train_config.resolve("ppo", "quadruped_flat", config_path=good)
+    assert cfg.runner.num_envs == 8 and cfg.ppo.epochs == 2
+    assert cfg.ppo.minibatches == 4 and cfg.actor_hidden == [512, 256, 128]  # defaults stay
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("runner: [1, 2\n")
+    assert main(["train", "--config", str(bad), "--run-dir", str(tmp_path / "r")]) == 2
+    assert f"{bad}: invalid YAML" in capsys.readouterr().err
+
+
+def test_cli_trains_and_writes_a_run_directory(tmp_path, capsys):
+    run = tmp_path / "run"
+    args = [
+        "train",
+        "--algo",
+        "mappo",
+        "--env",
+        "quadruped_flat",
+        "--num-envs",
+        "8",
+        "--steps",
+        "192",
+        "--seed",
+        "3",
+        "--run-dir",
+        str(run),
+    ]
+    assert main(args) == 0
+    assert capsys.readouterr().out.strip() == str(run)
+    saved = build(train_config.TrainConfig, load_yaml(run / "config.yaml"), "saved")
+    assert (saved.algo, saved.runner.seed, saved.runner.num_envs) == ("mappo", 3, 8)
+    assert main(args) == 2  # the directory is taken: resume it instead
+    assert "--resume" in capsys.readouterr().err
+
+
+def test_cli_trains_evaluates_and_resumes_a_urdf_given_with_urdf(write_urdf, tmp_path, capsys):
+    from tests.envs.test_registry import TWO_LEGS
+
+    urdf, run = write_urdf(TWO_LEGS), tmp_path / "run"
+    quick = ["--num-envs", "4", "--set", "runner.progress=false"]
+    assert main(["train", "--urdf", str(urdf), *quick, "--steps", "96", "--run-dir", str(run)]) == 0
+    assert "has no reference gait: its style reward is gait_pose" in capsys.readouterr().err
+    saved = load_yaml(run / "config.yaml")
+    assert saved["env_name"] == "terrain" and saved["env"]["robot"] == str(urdf.resolve())
+    assert main(["train", "--resume", str(run), "--steps", "192"]) == 0
+    assert [r["iteration"] for r in rows(run)] == ["1", "2"]
+    assert main(["eval", str(run), "--num-envs", "2", "--json"]) == 0
+    assert '"iteration": 2' in capsys.readouterr().out

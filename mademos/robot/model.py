@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from functools import cached_property
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import yaml
@@ -144,13 +145,20 @@ class Robot:
         Its standing pose (default angles, feet, optionally base height) comes from the YAML
         beside its URDF; options override it.
         """
+        settings = cls.bundled_pose(name)
+        given = {k: v for k, v in options.items() if v is not None}
+        assets = resources.files("mademos.robot") / "assets"
+        return cls(Path(str(assets / f"{name}.urdf")), name=name, **{**settings, **given})
+
+    @staticmethod
+    def bundled_pose(name: str) -> dict[str, Any]:
+        """A bundled robot's standing pose from its pose file: `default_angles`, `feet` and,
+        where given, `base_height`."""
         if name not in BUNDLED:
             raise ConfigError(f"unknown bundled robot '{name}'; choose one of {', '.join(BUNDLED)}")
         assets = resources.files("mademos.robot") / "assets"
         pose = yaml.safe_load((assets / f"{name}.yaml").read_text())
-        settings = {k: pose[k] for k in ("default_angles", "base_height", "feet") if k in pose}
-        given = {k: v for k, v in options.items() if v is not None}
-        return cls(Path(str(assets / f"{name}.urdf")), name=name, **{**settings, **given})
+        return {k: pose[k] for k in ("default_angles", "base_height", "feet") if k in pose}
 
     @classmethod
     def resolve(cls, name_or_path: str | Path, **options) -> Robot:

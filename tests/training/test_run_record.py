@@ -11,6 +11,7 @@ from mademos.cli import main
 from mademos.config import load_yaml
 from mademos.envs import registry
 from mademos.envs.config import RewardConfig
+from mademos.robot import Robot
 from mademos.run import load_run
 from mademos.training import train_config
 
@@ -40,6 +41,25 @@ def test_a_run_keeps_its_env_when_the_registry_changes(finished_run, tmp_path, m
     env = run.make_env(2, view="robots")
     env.reset(seed=0)
     assert env.commands.values[:, 0].tolist() == [0.6, 0.6]  # what it trained on
+    env.close()
+
+
+def test_a_run_keeps_its_pose_when_the_robots_pose_file_changes(finished_run, monkeypatch):
+    recorded = load_run(finished_run("ppo")).config.env
+    assert recorded.default_angles == Robot.bundled_pose("quadruped")["default_angles"]
+    assert recorded.feet == ["FL_foot", "FR_foot", "RL_foot", "RR_foot"]
+    pose_file = Robot.bundled_pose
+
+    def bent(name):
+        pose = pose_file(name)
+        pose["default_angles"] = {m: a * 0.9 for m, a in pose["default_angles"].items()}
+        return pose
+
+    monkeypatch.setattr(Robot, "bundled_pose", staticmethod(bent))
+    env = load_run(finished_run("ppo")).make_env(1, view="robots")
+    expected = [recorded.default_angles[m] for m in env.robot.motors]
+    assert Robot.bundled("quadruped").default_pose.tolist() != expected  # the file changed
+    assert env.default_pose.tolist() == expected  # the run did not
     env.close()
 
 
