@@ -171,6 +171,7 @@ def eval_command(args: argparse.Namespace) -> None:
     result = {
         "env": run.config.env_name,
         "algo": run.config.algo,
+        "checkpoint": args.checkpoint,
         "num_envs": args.num_envs,
         "seed": args.seed,
         "terrain_level": args.terrain_level,
@@ -184,6 +185,30 @@ def eval_command(args: argparse.Namespace) -> None:
             f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in result.items()
         )
     )
+
+
+def decouple_command(args: argparse.Namespace) -> None:
+    """Decouples a demos run and prints its independent subsets."""
+    from mademos.decoupling import decouple_run
+
+    record = decouple_run(
+        args.run_dir, args.eta, args.eta_motor, args.num_envs, args.steps, args.seed
+    )
+    if args.json:
+        print(json.dumps(record, indent=2))
+        return
+    print(
+        f"eta {record['eta']}: removed {len(record['removed'])} of "
+        f"{len(record['branches']) * (len(record['branches']) - 1)} branch connections"
+        + (
+            f" and {len(record['removed_motors'])} shared-motor outputs"
+            if record["eta_motor"]
+            else ""
+        )
+    )
+    for number, subset in enumerate(record["subsets"], start=1):
+        print(f"  subset {number}: {', '.join(subset)}")
+    print(f"written: {Path(args.run_dir) / 'checkpoints' / 'decoupled.pt'}")
 
 
 def plot_command(args: argparse.Namespace) -> None:
@@ -314,7 +339,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     evaluation = commands.add_parser("eval", help="evaluate a run's policy for one episode")
     evaluation.add_argument("run_dir")
-    evaluation.add_argument("--checkpoint", default="last", help="last, or an iteration number")
+    evaluation.add_argument(
+        "--checkpoint",
+        default="last",
+        help="last, an iteration number, or decoupled (after mademos decouple)",
+    )
     evaluation.add_argument("--num-envs", type=positive_int, default=64)
     evaluation.add_argument("--seed", type=int, default=1)
     evaluation.add_argument(
@@ -325,6 +354,33 @@ def build_parser() -> argparse.ArgumentParser:
     )
     evaluation.add_argument("--json", action="store_true")
     evaluation.set_defaults(run=eval_command)
+
+    decoupling = commands.add_parser(
+        "decouple", help="cut a demos run's weak connections; find its independent subsets"
+    )
+    decoupling.add_argument("run_dir")
+    decoupling.add_argument(
+        "--eta",
+        type=float,
+        help="remove connection i -> j where C_ij / C_jj < ETA (default: the run's "
+        "connection_threshold, the paper's 0.04)",
+    )
+    decoupling.add_argument(
+        "--eta-motor",
+        type=float,
+        metavar="ETA",
+        help="also remove branch i's output on a motor several branches share where "
+        "S_im / sum_k S_km < ETA (the paper's motor level)",
+    )
+    decoupling.add_argument(
+        "--num-envs", type=positive_int, default=64, help="robots measured (default: 64)"
+    )
+    decoupling.add_argument(
+        "--steps", type=positive_int, help="control steps measured (default: one episode)"
+    )
+    decoupling.add_argument("--seed", type=int, default=1)
+    decoupling.add_argument("--json", action="store_true", help="print the record as JSON")
+    decoupling.set_defaults(run=decouple_command)
 
     plot = commands.add_parser("plot", help="learning curves of several runs on the same axes")
     plot.add_argument("runs", nargs="+", help="run directories")

@@ -6,7 +6,7 @@ env `run.make_env` or `run.parallel_env` gives and returns the actions that env 
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
@@ -15,6 +15,7 @@ import numpy as np
 import torch
 
 from mademos.algos.acceleration import torch_threads
+from mademos.algos.decoupling import independent_subsets, subset_names
 from mademos.algos.ppo import ActorCritic
 from mademos.algos.registry import algorithm
 from mademos.config import merge
@@ -44,12 +45,61 @@ class LoadedRun:
         actor_critic: the networks and normalizers.
         checkpoint: the checkpoint's iteration and env steps.
         observation_index: agent -> indices of its local observation in the global one.
+        decoupling: what `mademos decouple` recorded in a decoupled checkpoint, else None.
     """
 
     config: TrainConfig
     actor_critic: ActorCritic
     checkpoint: dict[str, int]
     observation_index: dict[str, np.ndarray]
+    decoupling: dict[str, Any] | None = None
+
+    @property
+    def subsets(self) -> list[list[str]]:
+        """The independent subsets of branches: those of the decoupling for a decoupled
+        DEMOS checkpoint; all branches together for a DEMOS one that is not (every branch acts
+        on every motor) and for ppo; for mappo, the branches, apart where no motor is shared."""
+        actor = self.actor_critic.actor
+        if not algorithm(self.config.algo).local_inputs:
+            return [list(actor.agents)]
+        own = torch.zeros(len(actor.agents), actor.num_motors)
+        for i, motors in enumerate(actor.branch_motor_lists):
+            own[i, motors] = 1.0
+        outputs = getattr(actor, "mask", own)  # mappo acts on its own motors only
+        return subset_names(independent_subsets(outputs), actor.agents)
+
+    def subset_policy(self, agents: Sequence[str]) -> Callable[[Observations], np.ndarray]:
+        """The deterministic policy of some DEMOS branches on their own: their local
+        observations ({agent: [d_i]} or {agent: [N, d_i]}, these agents only) -> the sum of
+        their outputs, a robot action [n] or [N, n] (zero where none of them acts). For an
+        independent subset this is exactly its share of the whole policy's action."""
+        if not algorithm(self.config.algo).measures_connections:
+            raise MademosError(
+                "subset policies need a demos run (branches over all motors), not "
+                f"{self.config.algo}"
+            )
+        unknown = sorted(set(agents) - set(self.observation_index))
+        if unknown or not agents:
+            raise ValueError(f"agents must be some of {list(self.observation_index)}, got {agents}")
+        chosen = list(agents)
+        index = {a: self.observation_index[a] for a in chosen}
+
+        def policy(obs: Observations) -> np.ndarray:
+            if not isinstance(obs, Mapping) or set(obs) != set(chosen):
+                raise ValueError(f"a subset policy takes the observations of {chosen} only")
+            single = _single_robot(obs)
+            batched = {
+                a: np.asarray(obs[a], dtype=np.float32).reshape(-1, len(index[a])) for a in chosen
+            }
+            merged = np.zeros((len(next(iter(batched.values()))), self._obs_dim), np.float32)
+            for agent, local in batched.items():
+                merged[:, index[agent]] = local
+            with torch.no_grad(), torch_threads(POLICY_THREADS):
+                means = self.actor_critic.actor.agent_means(self._normalized(merged))
+            action = sum(means[a] for a in chosen).double().numpy()
+            return action[0] if single else action
+
+        return policy
 
     def make_env(
         self, num_envs: int = 1, view: View = "agents", **overrides: Any
@@ -175,7 +225,7 @@ def load_run(run_dir: str | Path, checkpoint: str = "last") -> LoadedRun:
         actor_critic.load_state_dict(payload["policy"])
     actor_critic.eval()
     info = {"iteration": int(payload["iteration"]), "env_steps": int(payload["env_steps"])}
-    return LoadedRun(config, actor_critic, info, observation_index)
+    return LoadedRun(config, actor_critic, info, observation_index, payload.get("decoupling"))
 
 
 def evaluate(
@@ -190,7 +240,9 @@ def evaluate(
     started on the curriculum's starting rows or, with `terrain_level`, all on that row.
 
     Returns the mean forward velocity over the steps robots were up, the target velocity, the
-    fraction of robots that reached the end without falling, and the mean return.
+    fraction of robots that reached the end without falling, and the mean return; each of the
+    three with `_ci95`, the half-width of its 95% confidence interval over the robots' episodes
+    (normal approximation; the velocity's from the robots' own means).
     """
     env = run.make_env(num_envs, view="robots", **env_overrides)
     try:
@@ -210,11 +262,23 @@ def evaluate(
             returns += np.where(alive, reward, 0.0)
             alive_steps += alive
             fell |= terminated
+        per_robot_velocity = velocity / np.maximum(alive_steps, 1.0)
         return {
             "forward_velocity": float(velocity.sum() / max(alive_steps.sum(), 1.0)),
+            "forward_velocity_ci95": ci95(per_robot_velocity),
             "target_velocity": target,
             "survival_rate": float((~fell).mean()),
+            "survival_rate_ci95": ci95((~fell).astype(np.float64)),
             "episode_return": float(returns.mean()),
+            "episode_return_ci95": ci95(returns),
         }
     finally:
         env.close()
+
+
+def ci95(values: np.ndarray) -> float:
+    """Half-width of the normal-approximation 95% confidence interval of the mean of
+    `values` [K] (0 for fewer than two)."""
+    if len(values) < 2:
+        return 0.0
+    return float(1.96 * np.std(values, ddof=1) / np.sqrt(len(values)))

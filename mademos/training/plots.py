@@ -8,6 +8,8 @@ import csv
 from collections.abc import Sequence
 from pathlib import Path
 
+import numpy as np
+
 from mademos.algos.demos import connection_column
 
 # Figures are drawn with matplotlib's object API (Figure, savefig) and no pyplot: importing
@@ -67,4 +69,47 @@ def connection_grid(
             axis.set_title(f"{source} -> {target}", fontsize=8)
             axis.tick_params(labelsize=7)
     figure.suptitle(f"relative connection strength C_ij / C_jj (threshold {threshold})")
+    figure.savefig(path, dpi=110)
+
+
+def decoupling_heatmap(
+    relative: np.ndarray,
+    mask: np.ndarray,
+    membership: np.ndarray,
+    branches: Sequence[str],
+    threshold: float,
+    path: Path,
+) -> None:
+    """C_ij / C_jj [b, b] before decoupling, and the connections the mask [b, n] keeps after
+    (removed ones crossed out: branch i keeps no output on a motor of branch j); `membership`
+    [b, n] says which motors are each branch's."""
+    from matplotlib.figure import Figure
+
+    kept = ((mask > 0).astype(float) @ (membership > 0).astype(float).T) > 0  # [i, j]
+    b = len(branches)
+    figure = Figure(figsize=(4.2 * 2 + 1.0, 0.6 * b + 2.6), layout="constrained")
+    before, after = figure.subplots(1, 2)
+    for axis, title, shown in (
+        (before, "before", relative),
+        (after, "after", np.where(kept, relative, np.nan)),
+    ):
+        image = axis.imshow(shown, cmap="viridis", vmin=0.0, vmax=max(1.0, float(relative.max())))
+        for i in range(b):
+            for j in range(b):
+                text = "x" if not kept[i, j] and axis is after else f"{relative[i, j]:.2f}"
+                weak = relative[i, j] < threshold and i != j
+                axis.text(
+                    j,
+                    i,
+                    text,
+                    ha="center",
+                    va="center",
+                    fontsize=8,
+                    color="red" if weak else "white",
+                )
+        axis.set_xticks(range(b), branches, rotation=45, ha="right", fontsize=8)
+        axis.set_yticks(range(b), branches, fontsize=8)
+        axis.set(xlabel="to branch j", ylabel="from branch i", title=title)
+    figure.colorbar(image, ax=[before, after], shrink=0.8, label="C_ij / C_jj")
+    figure.suptitle(f"connections below {threshold} (red) are removed")
     figure.savefig(path, dpi=110)

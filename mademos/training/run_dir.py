@@ -7,8 +7,10 @@ RUN/
   checkpoints/
     iter_000050.pt ...     the last `keep` iteration checkpoints
     last.pt                a copy of the newest
+    decoupled.pt           `mademos decouple`: last.pt with weak connections cut
+  decoupling.json          what `mademos decouple` measured, removed and found
   plots/
-    learning_curve.png, connection_strength.png (demos)
+    learning_curve.png, connection_strength.png (demos), decoupling.png
 ```
 
 Every file a killed run must not leave half written goes through `atomic_open`.
@@ -34,6 +36,7 @@ CONFIG, METRICS, CHECKPOINTS, PLOTS, LAST = (
     "plots",
     "last.pt",
 )
+DECOUPLED = "decoupled"  # the checkpoint name `load_run` and `eval --checkpoint` take
 
 
 class RunDir:
@@ -43,6 +46,7 @@ class RunDir:
         path: the directory.
         config_path, metrics_path: its config.yaml and metrics.csv.
         checkpoints: its checkpoints folder.
+        decoupling_path: its decoupling.json.
     """
 
     def __init__(self, path: str | Path):
@@ -50,6 +54,7 @@ class RunDir:
         self.config_path = self.path / CONFIG
         self.metrics_path = self.path / METRICS
         self.checkpoints = self.path / CHECKPOINTS
+        self.decoupling_path = self.path / "decoupling.json"
 
     def __repr__(self) -> str:
         return f"RunDir({str(self.path)!r})"

@@ -137,6 +137,9 @@ class TrainConfig:
         critic_hidden: the centralized critic's MLP sizes.
         connection_threshold: eta, relative connection strength below which a connection is
             weak (paper: 0.04); drawn in the connection-strength plot.
+        decouple_at: demos only: at this many env steps, cut the connections weaker than
+            `connection_threshold` over that iteration's rollout and train on with the mask
+            fixed (Algorithm 1's removal during training); 0: never.
         record: what trained the run.
     """
 
@@ -148,6 +151,7 @@ class TrainConfig:
     actor_hidden: list[int] | None = None
     critic_hidden: list[int] = field(default_factory=lambda: [512, 256, 128])
     connection_threshold: float = 0.04
+    decouple_at: int = 0
     record: RunRecord = field(default_factory=RunRecord)
 
     def __post_init__(self):
@@ -165,6 +169,10 @@ class TrainConfig:
                 raise ValueError(f"{name} must be a non-empty list of positive sizes, got {sizes}")
         if self.connection_threshold < 0:
             raise ValueError(f"connection_threshold must be >= 0, got {self.connection_threshold}")
+        if self.decouple_at < 0:
+            raise ValueError(f"decouple_at must be >= 0 env steps, got {self.decouple_at}")
+        if self.decouple_at and not ALGORITHMS[self.algo].measures_connections:
+            raise ValueError(f"decouple_at needs demos; {self.algo} has no connections to cut")
         samples = self.runner.num_envs * self.ppo.steps_per_env
         if self.ppo.minibatches > samples:
             raise ValueError(

@@ -16,6 +16,8 @@ import torch
 from tqdm import tqdm
 
 from mademos.algos.acceleration import use_bfloat16
+from mademos.algos.decoupling import decouple
+from mademos.algos.demos import relative_strength
 from mademos.algos.ppo import PPO
 from mademos.algos.registry import algorithm
 from mademos.algos.storage import RolloutStorage
@@ -195,9 +197,10 @@ class Trainer:
         losses = self.ppo.update(self.storage, self.generator)
         update_time = time.perf_counter() - start - collect_time
         self.iteration += 1
+        self._decouple_when_due()
         row = {
             "iteration": float(self.iteration),
-            "env_steps": float(self.iteration * self.batch_steps),
+            "env_steps": float(self.env_steps),
             "collect_s": collect_time,
             "update_s": update_time,
             **sums,
@@ -212,13 +215,33 @@ class Trainer:
             self.wandb.log(row, step=int(row["env_steps"]))
         return row
 
+    def _decouple_when_due(self) -> None:
+        """Cuts the weak connections once, in the iteration that crosses `decouple_at`, from
+        the connection strengths of the rollout it collected; the mask then stays (it is part
+        of the networks' state, so a resumed run keeps it)."""
+        at = self.config.decouple_at
+        if not at or not (self.iteration - 1) * self.batch_steps < at <= self.env_steps:
+            return
+        actor, meter = self.actor_critic.actor, self.collector.connection_meter
+        result = decouple(
+            relative_strength(meter.strength()),
+            actor.branch_motors,
+            self.config.connection_threshold,
+            mask=actor.mask,
+        )
+        actor.mask.copy_(result.mask)
+
+    @property
+    def env_steps(self) -> int:
+        return self.iteration * self.batch_steps
+
     # -- checkpoints ---------------------------------------------------------------------------
 
     def save(self) -> Path:
         """Writes checkpoints/iter_XXXXXX.pt and last.pt atomically; keeps the last few."""
         payload = {
             "iteration": self.iteration,
-            "env_steps": self.iteration * self.batch_steps,
+            "env_steps": self.env_steps,
             "config": to_dict(self.config),
             "policy": self.actor_critic.state_dict(),
             "optimizer": self.ppo.optimizer.state_dict(),

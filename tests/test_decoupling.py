@@ -1,0 +1,164 @@
+"""`mademos decouple` and decoupled runs: what it writes, how the decoupled policy behaves in
+eval, export and further training, and bad input."""
+
+from __future__ import annotations
+
+import json
+import shutil
+
+import numpy as np
+import pytest
+import torch
+
+from mademos.cli import main
+from mademos.decoupling import decouple_run
+from mademos.run import load_run
+from mademos.training import train_config
+from mademos.training.trainer import Trainer
+from tests.conftest import FLOAT32
+
+LEGS = ["FL_leg", "FR_leg", "RL_leg", "RR_leg"]
+QUICK = {"num_envs": 4, "steps": 20}
+
+
+@pytest.fixture
+def demos_run(finished_run, tmp_path):
+    return shutil.copytree(finished_run("demos"), tmp_path / "run")
+
+
+def test_a_huge_eta_leaves_every_branch_alone_and_writes_the_decoupled_run(demos_run):
+    record = decouple_run(demos_run, eta=1e9, **QUICK)
+    assert record["subsets"] == [[leg] for leg in LEGS]
+    assert len(record["removed"]) == 12 and record["eta"] == 1e9
+    assert (demos_run / "checkpoints" / "decoupled.pt").is_file()
+    assert json.loads((demos_run / "decoupling.json").read_text())["subsets"] == record["subsets"]
+    assert (demos_run / "plots" / "decoupling.png").stat().st_size > 0
+
+    run = load_run(demos_run, checkpoint="decoupled")
+    actor = run.actor_critic.actor
+    assert torch.equal(actor.mask, actor.branch_motors)
+    assert run.subsets == [[leg] for leg in LEGS] and run.decoupling["eta"] == 1e9
+    assert load_run(demos_run).subsets == [LEGS]  # the last checkpoint is not decoupled
+
+    # every exported branch policy acts on its own motors only
+    env = run.make_env(2)
+    obs, _ = env.reset(seed=0)
+    agent_policy = run.agent_policy()
+    for leg, motors in zip(LEGS, actor.branch_motor_lists, strict=True):
+        action = agent_policy(leg, obs[leg][0])
+        off = np.delete(action, motors)
+        assert np.all(off == 0.0) and np.any(action[motors] != 0.0)
+    env.close()
+
+
+def test_the_subsets_policies_add_up_to_the_whole_policy(demos_run):
+    decouple_run(demos_run, eta=1e9, **QUICK)
+    run = load_run(demos_run, checkpoint="decoupled")
+    env = run.make_env(3)
+    obs, _ = env.reset(seed=0)
+    whole = run.policy(env.merge(obs))
+    parts = [run.subset_policy(subset)({a: obs[a] for a in subset}) for subset in run.subsets]
+    np.testing.assert_allclose(sum(parts), whole, rtol=1e-5, atol=1e-7)
+    one = run.subset_policy(["FL_leg"])({"FL_leg": obs["FL_leg"][0]})
+    assert one.shape == (12,) and np.count_nonzero(one) == 3
+    with pytest.raises(ValueError, match="takes the observations of"):
+        run.subset_policy(["FL_leg"])(obs)
+    env.close()
+
+
+def test_eta_zero_removes_nothing(demos_run):
+    record = decouple_run(demos_run, eta=0.0, **QUICK)
+    assert record["removed"] == [] and record["subsets"] == [LEGS]
+    assert np.all(np.asarray(record["mask"]) == 1.0)
+
+
+def test_eval_reports_the_decoupled_checkpoint_with_confidence_intervals(demos_run, capsys):
+    decouple_run(demos_run, eta=1e9, **QUICK)
+    capsys.readouterr()
+    args = ["eval", str(demos_run), "--checkpoint", "decoupled", "--num-envs", "4", "--json"]
+    assert main(args) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["checkpoint"] == "decoupled"
+    for name in ("forward_velocity", "survival_rate", "episode_return"):
+        assert report[f"{name}_ci95"] >= 0.0
+
+
+def test_the_cli_prints_the_subsets(demos_run, capsys):
+    assert (
+        main(["decouple", str(demos_run), "--eta", "1e9", "--num-envs", "4", "--steps", "5"]) == 0
+    )
+    out = capsys.readouterr().out
+    assert "removed 12 of 12 branch connections" in out
+    assert "subset 4: RR_leg" in out
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--eta", "-0.1"], "thresholds must be >= 0"),
+        (["--eta-motor", "-1"], "thresholds must be >= 0"),
+    ],
+)
+def test_bad_thresholds_are_one_clear_line(demos_run, args, message, capsys):
+    assert main(["decouple", str(demos_run), *args, "--num-envs", "2", "--steps", "2"]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("algo", ["ppo", "mappo"])
+def test_decoupling_a_baseline_is_refused(finished_run, algo, capsys):
+    assert main(["decouple", str(finished_run(algo))]) == 2
+    assert f"a {algo} run has no connections between branches" in capsys.readouterr().err
+
+
+def test_decoupling_a_missing_run_is_refused(tmp_path, capsys):
+    assert main(["decouple", str(tmp_path / "nothing")]) == 2
+    assert "not a mademos run directory" in capsys.readouterr().err
+
+
+def test_the_motor_level_rule_on_a_shared_motor(tmp_path):
+    """FR_hip_joint on both front legs' branches: with a huge eta' each motor keeps only its
+    strongest branch, which splits the front legs again."""
+    branches = {leg: [f"{leg[:2]}_{j}_joint" for j in ("hip", "thigh", "calf")] for leg in LEGS}
+    branches["FL_leg"].append("FR_hip_joint")
+    flags = {"runner.num_envs": 8, "runner.total_steps": 8 * 24, "runner.progress": False}
+    config = train_config.resolve(
+        "demos", "quadruped_flat", flags=flags, assignments={**FLOAT32, "env.branches": branches}
+    )
+    trainer = Trainer(config, tmp_path / "run")
+    trainer.train()
+    trainer.close()
+    joined = decouple_run(tmp_path / "run", eta=1e9, **QUICK)
+    assert joined["removed_motors"] == [] and ["FL_leg", "FR_leg"] in joined["subsets"]
+    split = decouple_run(tmp_path / "run", eta=1e9, eta_motor=0.9, **QUICK)
+    ((cut, motor),) = split["removed_motors"]  # the weaker front leg; the stronger keeps it
+    assert motor == "FR_hip_joint" and cut in ("FL_leg", "FR_leg")
+    assert split["subsets"] == [[leg] for leg in LEGS]  # no motor driven by two branches
+
+
+def test_decoupling_during_training_keeps_removed_outputs_zero_and_without_gradient(tmp_path):
+    flags = {"runner.num_envs": 8, "runner.total_steps": 3 * 8 * 24, "runner.progress": False}
+    assignments = {**FLOAT32, "decouple_at": 8 * 24, "connection_threshold": 1e9}
+    config = train_config.resolve("demos", "quadruped_flat", flags=flags, assignments=assignments)
+    trainer = Trainer(config, tmp_path / "run")
+    actor = trainer.actor_critic.actor
+    trainer.run_iteration()
+    assert torch.equal(actor.mask, actor.branch_motors)  # cut after the first iteration
+    trainer.train()  # two more iterations with the mask fixed
+    storage = trainer.storage
+    obs = storage.obs.reshape(-1, storage.obs.shape[-1])
+    outputs = actor.branch_outputs(obs)
+    off_branch = actor.branch_motors == 0
+    assert torch.all(outputs[:, off_branch] == 0.0)
+    outputs.sum().backward()
+    last = actor.branches.nets.weights[-1].grad  # [branches, inputs, outputs]
+    for i in range(len(LEGS)):
+        assert torch.all(last[i][:, off_branch[i]] == 0.0)
+    trainer.close()
+    resumed = load_run(tmp_path / "run")
+    assert torch.equal(resumed.actor_critic.actor.mask, actor.branch_motors)
+
+
+def test_decouple_at_needs_demos():
+    with pytest.raises(Exception, match="decouple_at needs demos"):
+        train_config.resolve("ppo", "quadruped_flat", assignments={"decouple_at": 100})
