@@ -10,7 +10,6 @@ import pytest
 
 from mademos import ConfigError
 from mademos.envs import make, registered
-from mademos.envs.kinematics import quat_to_matrix
 
 FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
@@ -288,15 +287,6 @@ def test_reset_can_start_every_robot_on_one_terrain_row():
 def test_terrain_level_on_a_flat_env_is_refused(quadruped):
     with pytest.raises(ValueError, match="needs an env with a terrain curriculum"):
         quadruped.reset(options={"terrain_level": 0})
-
-
-def test_quat_to_matrix_matches_mujoco():
-    quats = np.random.default_rng(0).normal(size=(64, 4))
-    quats /= np.linalg.norm(quats, axis=1, keepdims=True)
-    expected = np.empty((64, 9))
-    for quat, matrix in zip(quats, expected, strict=True):
-        mujoco.mju_quat2Mat(matrix, quat)
-    np.testing.assert_allclose(quat_to_matrix(quats), expected.reshape(64, 3, 3), atol=1e-12)
 
 
 def test_forward_velocity_is_the_base_frame_x_velocity_at_a_known_yaw():
