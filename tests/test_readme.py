@@ -17,10 +17,11 @@ def python_blocks() -> list[str]:
     return re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.DOTALL)
 
 
-def test_the_readme_has_its_two_python_examples():
+def test_the_readme_has_its_three_python_examples():
     blocks = python_blocks()
-    assert len(blocks) == 2
+    assert len(blocks) == 3
     assert "parallel_env(" in blocks[0] and "load_run(" in blocks[1]
+    assert "decouple_run(" in blocks[2]
 
 
 def test_the_readme_examples_step_a_loaded_run_for_full_episodes(
@@ -28,7 +29,7 @@ def test_the_readme_examples_step_a_loaded_run_for_full_episodes(
 ):
     monkeypatch.chdir(tmp_path)
     shutil.copytree(finished_run("demos"), tmp_path / "runs" / "quadruped_flat-demos")
-    first, second = python_blocks()
+    first, second, _ = python_blocks()
     exec(first, {})
     steps, episodes_ended = {1: 0, 16: 0}, {1: 0, 16: 0}
     step = LocomotionEnv.step
@@ -45,3 +46,15 @@ def test_the_readme_examples_step_a_loaded_run_for_full_episodes(
     exec(second, namespace)
     assert steps[16] == 2000 and episodes_ended[16] >= 2 * 16  # every robot, both loops
     assert episodes_ended[1] == 1 and namespace["env"].agents == []  # PettingZoo: one episode
+
+
+def test_the_readme_decoupling_example_writes_the_decoupled_run(
+    finished_run, tmp_path, monkeypatch
+):
+    monkeypatch.chdir(tmp_path)
+    run = shutil.copytree(finished_run("demos"), tmp_path / "runs" / "quadruped_flat-demos")
+    namespace: dict = {}
+    exec(python_blocks()[2], namespace)
+    assert (run / "checkpoints" / "decoupled.pt").is_file()
+    assert namespace["run"].subsets == namespace["record"]["subsets"]
+    assert namespace["robot_action"].shape == (16, 12)
