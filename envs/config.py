@@ -164,6 +164,38 @@ class DomainRandConfig:
     init_joint_noise: float = 0.05
 
 
+MALFUNCTION_KINDS = ("noise", "stuck")
+
+
+@dataclass
+class MalfunctionConfig:
+    """A broken motor, for robustness tests (the paper's out-of-distribution observation and
+    stuck motor). It applies to every robot of the env, from its construction on.
+
+    Attributes:
+        kind: `noise`: Gaussian noise of std `level` on the motors' observed position and
+            velocity (the physics is untouched); `stuck`: the motors held at `level` radians
+            from their standing pose, whatever the policy commands.
+        motors: the motors it breaks.
+        branch: or every motor of this branch.
+        level: the noise's std (>= 0), or the stuck angle's offset [rad] from the standing pose
+            (within the joint's range).
+    """
+
+    kind: str = "noise"
+    motors: list[str] = field(default_factory=list)
+    branch: str | None = None
+    level: float = 0.0
+
+    def __post_init__(self):
+        if self.kind not in MALFUNCTION_KINDS:
+            raise ValueError(f"malfunction kind must be noise or stuck, got '{self.kind}'")
+        if bool(self.motors) == (self.branch is not None):
+            raise ValueError("a malfunction names its motors or one branch (exactly one of them)")
+        if self.kind == "noise" and self.level < 0:
+            raise ValueError(f"a noise level is a standard deviation, >= 0; got {self.level}")
+
+
 @dataclass
 class EnvConfig:
     """One registered environment.
@@ -180,6 +212,7 @@ class EnvConfig:
         dof_vel_scale: joint velocities are observed times this.
         terrain: heightfield terrain, or None for a flat plane.
         curriculum: move robots between terrain levels by how far they walk.
+        malfunctions: broken motors (robustness tests).
     """
 
     robot: str = "quadruped"
@@ -198,6 +231,7 @@ class EnvConfig:
     domain_rand: DomainRandConfig = field(default_factory=DomainRandConfig)
     terrain: TerrainConfig | None = None
     curriculum: bool = True
+    malfunctions: list[MalfunctionConfig] = field(default_factory=list)
 
     def __post_init__(self):
         if self.episode_length_s <= 0:

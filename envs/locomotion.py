@@ -23,7 +23,7 @@ import numpy as np
 
 from mademos.envs.builder import TORQUE_PREFIX, add_plane, build_model
 from mademos.envs.commands import Commands
-from mademos.envs.config import EnvConfig
+from mademos.envs.config import EnvConfig, MalfunctionConfig
 from mademos.envs.curriculum import Curriculum
 from mademos.envs.gait import ReferenceGait
 from mademos.envs.kinematics import ALL, Index, Kinematics, projected_gravity
@@ -145,6 +145,8 @@ class LocomotionEnv:
         )
         self._make_spaces()
         self.episode = EpisodeState.zeros(num_envs, self.robot.num_motors, self.layout.global_dim)
+        for malfunction in config.malfunctions:
+            self._break(malfunction)
         self._no_levels = np.zeros(num_envs)  # terrain level in the state without a curriculum
 
     # -- set-up ------------------------------------------------------------------------------
@@ -452,6 +454,36 @@ class LocomotionEnv:
                 f"{robot}, motor '{self.robot.motors[motor]}')"
             )
         return actions
+
+    def _break(self, malfunction: MalfunctionConfig) -> None:
+        """Applies one configured malfunction; a motor or branch it names that the robot does
+        not have, or a stuck angle outside the joint's range, is a ConfigError."""
+        robot = self.robot
+        if malfunction.branch is not None:
+            if malfunction.branch not in robot.branches:
+                raise ConfigError(
+                    f"malfunctions: unknown branch '{malfunction.branch}'; branches: "
+                    f"{', '.join(robot.branches)}"
+                )
+            motors = list(robot.branches[malfunction.branch])
+        else:
+            motors = malfunction.motors
+        for motor in motors:
+            if motor not in robot.motors:
+                raise ConfigError(
+                    f"malfunctions: unknown motor '{motor}'; motors: {', '.join(robot.motors)}"
+                )
+            index = robot.motors.index(motor)
+            if malfunction.kind == "noise":
+                self.motor_noise(motor, malfunction.level)
+                continue
+            angle = self.default_pose[index] + malfunction.level
+            if not self.lower[index] <= angle <= self.upper[index]:
+                raise ConfigError(
+                    f"malfunctions: stuck level {malfunction.level} puts {motor} at {angle:.3f} "
+                    f"rad, outside its range [{self.lower[index]:.3f}, {self.upper[index]:.3f}]"
+                )
+            self.motor_stuck(motor, float(angle))
 
     def motor_noise(self, motor: str, sigma: float) -> None:
         """Adds Gaussian noise (std `sigma`) to that motor's observed position and velocity."""

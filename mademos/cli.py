@@ -9,6 +9,7 @@ import time
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from mademos import envs
 from mademos.algos.registry import ALGORITHMS
@@ -165,16 +166,24 @@ def eval_command(args: argparse.Namespace) -> None:
     from mademos.run import evaluate, load_run
 
     run = load_run(args.run_dir, args.checkpoint)
+    broken = malfunction_overrides(args)
     measured = evaluate(
-        run, num_envs=args.num_envs, seed=args.seed, terrain_level=args.terrain_level
+        run,
+        num_envs=args.num_envs,
+        seed=args.seed,
+        terrain_level=args.terrain_level,
+        episodes=args.episodes,
+        **broken,
     )
     result = {
         "env": run.config.env_name,
         "algo": run.config.algo,
         "checkpoint": args.checkpoint,
         "num_envs": args.num_envs,
+        "episodes": args.episodes,
         "seed": args.seed,
         "terrain_level": args.terrain_level,
+        "malfunction": broken["malfunctions"][0] if broken else None,
         **measured,
         **run.checkpoint,
     }
@@ -185,6 +194,25 @@ def eval_command(args: argparse.Namespace) -> None:
             f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in result.items()
         )
     )
+
+
+def malfunction_overrides(args: argparse.Namespace) -> dict[str, Any]:
+    """The env override of `--malfunction KIND --motor A,B | --branch NAME --level X`."""
+    if args.malfunction is None:
+        if args.motor or args.branch or args.level is not None:
+            raise MademosError("--motor, --branch and --level describe a --malfunction")
+        return {}
+    if (args.motor is None) == (args.branch is None):
+        raise MademosError(f"--malfunction {args.malfunction} needs --motor or --branch (one)")
+    if args.level is None:
+        raise MademosError(f"--malfunction {args.malfunction} needs --level")
+    broken = {
+        "kind": args.malfunction,
+        "motors": args.motor.split(",") if args.motor else [],
+        "branch": args.branch,
+        "level": args.level,
+    }
+    return {"malfunctions": [broken]}
 
 
 def decouple_command(args: argparse.Namespace) -> None:
@@ -272,6 +300,20 @@ def add_set_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def add_malfunction_arguments(parser: argparse.ArgumentParser) -> None:
+    """A broken motor during evaluation: `--malfunction KIND --motor A,B | --branch NAME
+    --level X`."""
+    parser.add_argument(
+        "--malfunction",
+        choices=["noise", "stuck"],
+        help="noise: Gaussian noise of std LEVEL on the motors' observed position and velocity; "
+        "stuck: the motors held at LEVEL rad from their standing pose",
+    )
+    parser.add_argument("--motor", metavar="JOINT[,JOINT...]", help="the broken motors")
+    parser.add_argument("--branch", metavar="NAME", help="or every motor of this branch")
+    parser.add_argument("--level", type=float, help="the noise's std, or the stuck offset [rad]")
+
+
 def add_run_arguments(parser: argparse.ArgumentParser) -> None:
     """What to train: the arguments `train` and `config` share."""
     parser.add_argument(
@@ -352,6 +394,10 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="ROW",
         help="start every robot on this terrain row (default: the curriculum's starting rows)",
     )
+    evaluation.add_argument(
+        "--episodes", type=positive_int, default=1, help="episodes of all robots (default: 1)"
+    )
+    add_malfunction_arguments(evaluation)
     evaluation.add_argument("--json", action="store_true")
     evaluation.set_defaults(run=eval_command)
 

@@ -234,46 +234,56 @@ def evaluate(
     seconds: float | None = None,
     seed: int = 1,
     terrain_level: int | None = None,
+    episodes: int = 1,
     **env_overrides: Any,
 ) -> dict[str, float]:
-    """Runs the deterministic policy for one episode (or `seconds`) on `num_envs` robots,
-    started on the curriculum's starting rows or, with `terrain_level`, all on that row.
+    """Runs the deterministic policy for `episodes` episodes (or `seconds` each) of
+    `num_envs` robots, started on the curriculum's starting rows or, with `terrain_level`,
+    all on that row; episode k resets with seed `seed + k`. `env_overrides` change the env
+    (e.g. `malfunctions=[{"kind": "stuck", "motors": ["FL_calf_joint"], "level": 0.3}]`).
 
     Returns the mean forward velocity over the steps robots were up, the target velocity, the
     fraction of robots that reached the end without falling, and the mean return; each of the
-    three with `_ci95`, the half-width of its 95% confidence interval over the robots' episodes
-    (normal approximation; the velocity's from the robots' own means).
+    three with `_ci95`, the half-width of its 95% confidence interval over the robots'
+    episodes (normal approximation; the velocity's from each robot-episode's own mean).
     """
     env = run.make_env(num_envs, view="robots", **env_overrides)
     try:
         options = None if terrain_level is None else {"terrain_level": terrain_level}
-        try:
-            obs, _ = env.reset(seed=seed, options=options)
-        except ValueError as err:
-            raise MademosError(f"env '{run.config.env_name}': {err}") from err
         steps = env.max_episode_steps if seconds is None else round(seconds / env.dt)
-        fell = np.zeros(num_envs, dtype=bool)
-        velocity, returns, alive_steps = np.zeros(num_envs), np.zeros(num_envs), np.zeros(num_envs)
-        target = float(env.commands.values[:, 0].mean())
-        for _ in range(steps):
-            obs, reward, terminated, _, info = env.step(run.policy(obs))
-            alive = ~fell
-            velocity += np.where(alive, info["forward_velocity"], 0.0)
-            returns += np.where(alive, reward, 0.0)
-            alive_steps += alive
-            fell |= terminated
-        per_robot_velocity = velocity / np.maximum(alive_steps, 1.0)
-        return {
-            "forward_velocity": float(velocity.sum() / max(alive_steps.sum(), 1.0)),
-            "forward_velocity_ci95": ci95(per_robot_velocity),
-            "target_velocity": target,
-            "survival_rate": float((~fell).mean()),
-            "survival_rate_ci95": ci95((~fell).astype(np.float64)),
-            "episode_return": float(returns.mean()),
-            "episode_return_ci95": ci95(returns),
-        }
+        velocity, returns, alive_steps, upright, target = [], [], [], [], []
+        for episode in range(episodes):
+            try:
+                obs, _ = env.reset(seed=seed + episode, options=options)
+            except ValueError as err:
+                raise MademosError(f"env '{run.config.env_name}': {err}") from err
+            fell = np.zeros(num_envs, dtype=bool)
+            moved, earned, alive_for = np.zeros(num_envs), np.zeros(num_envs), np.zeros(num_envs)
+            target.append(float(env.commands.values[:, 0].mean()))
+            for _ in range(steps):
+                obs, reward, terminated, _, info = env.step(run.policy(obs))
+                alive = ~fell
+                moved += np.where(alive, info["forward_velocity"], 0.0)
+                earned += np.where(alive, reward, 0.0)
+                alive_for += alive
+                fell |= terminated
+            velocity.append(moved)
+            returns.append(earned)
+            alive_steps.append(alive_for)
+            upright.append(~fell)
     finally:
         env.close()
+    moved, earned = np.concatenate(velocity), np.concatenate(returns)
+    alive_for, standing = np.concatenate(alive_steps), np.concatenate(upright)
+    return {
+        "forward_velocity": float(moved.sum() / max(alive_for.sum(), 1.0)),
+        "forward_velocity_ci95": ci95(moved / np.maximum(alive_for, 1.0)),
+        "target_velocity": float(np.mean(target)),
+        "survival_rate": float(standing.mean()),
+        "survival_rate_ci95": ci95(standing.astype(np.float64)),
+        "episode_return": float(earned.mean()),
+        "episode_return_ci95": ci95(earned),
+    }
 
 
 def ci95(values: np.ndarray) -> float:

@@ -152,3 +152,51 @@ def test_eval_on_a_terrain_row_starts_every_robot_there(tmp_path, capsys, monkey
     np.testing.assert_array_equal(levels[-1], 4)
     assert main([*args, "99"]) == 2
     assert "terrain_level must be in 0..9, got 99" in capsys.readouterr().err
+
+
+def test_evaluation_over_episodes_with_a_broken_motor(finished_run):
+    run = load_run(finished_run("demos"))
+    stuck = [{"kind": "stuck", "motors": ["FL_calf_joint"], "level": 0.4}]
+    one = evaluate(run, num_envs=4, seconds=1.0, episodes=1)
+    two = evaluate(run, num_envs=4, seconds=1.0, episodes=2)
+    broken = evaluate(run, num_envs=4, seconds=1.0, episodes=2, malfunctions=stuck)
+    assert two["episode_return"] != one["episode_return"]  # the second episode counts
+    assert broken["episode_return"] != two["episode_return"]
+    assert all(broken[f"{k}_ci95"] >= 0 for k in ("forward_velocity", "survival_rate"))
+
+
+def test_eval_cli_breaks_a_motor_and_reports_it(finished_run, capsys):
+    run = str(finished_run("demos"))
+    args = ["eval", run, "--num-envs", "2", "--episodes", "2", "--json"]
+    broken = ["--malfunction", "noise", "--branch", "FL_leg", "--level", "0.2"]
+    assert main([*args, *broken]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["malfunction"] == {
+        "kind": "noise",
+        "motors": [],
+        "branch": "FL_leg",
+        "level": 0.2,
+    }
+    assert report["episodes"] == 2
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (["--motor", "FL_calf_joint"], "describe a --malfunction"),
+        (["--malfunction", "stuck", "--level", "0.1"], "needs --motor or --branch"),
+        (["--malfunction", "stuck", "--motor", "FL_calf_joint"], "needs --level"),
+        (
+            ["--malfunction", "stuck", "--motor", "FL_elbow", "--level", "0.1"],
+            "unknown motor 'FL_elbow'",
+        ),
+        (
+            ["--malfunction", "stuck", "--motor", "FL_calf_joint", "--level", "9"],
+            "outside its range",
+        ),
+    ],
+)
+def test_eval_cli_bad_malfunctions_are_one_clear_line(finished_run, extra, message, capsys):
+    assert main(["eval", str(finished_run("demos")), "--num-envs", "2", *extra]) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1
