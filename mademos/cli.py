@@ -202,17 +202,42 @@ def malfunction_overrides(args: argparse.Namespace) -> dict[str, Any]:
         if args.motor or args.branch or args.level is not None:
             raise MademosError("--motor, --branch and --level describe a --malfunction")
         return {}
-    if (args.motor is None) == (args.branch is None):
-        raise MademosError(f"--malfunction {args.malfunction} needs --motor or --branch (one)")
     if args.level is None:
         raise MademosError(f"--malfunction {args.malfunction} needs --level")
-    broken = {
+    return {"malfunctions": [{**broken_motors(args), "level": args.level}]}
+
+
+def broken_motors(args: argparse.Namespace) -> dict[str, Any]:
+    """The kind and motors (or branch) of `--malfunction KIND --motor A,B | --branch NAME`."""
+    if (args.motor is None) == (args.branch is None):
+        raise MademosError(f"--malfunction {args.malfunction} needs --motor or --branch (one)")
+    return {
         "kind": args.malfunction,
         "motors": args.motor.split(",") if args.motor else [],
         "branch": args.branch,
-        "level": args.level,
     }
-    return {"malfunctions": [broken]}
+
+
+def robustness_command(args: argparse.Namespace) -> None:
+    """Sweeps a malfunction's level over runs of one env; writes a CSV and a plot."""
+    from mademos.robustness import sweep
+
+    rows = sweep(
+        args.runs,
+        broken_motors(args),
+        args.levels,
+        args.out,
+        num_envs=args.num_envs,
+        episodes=args.episodes,
+        seed=args.seed,
+    )
+    for row in rows:
+        print(
+            f"{row['label']:<16} {row['run']:<36} level {row['level']:<6g} "
+            f"return {row['episode_return']:8.2f}  velocity {row['forward_velocity']:6.3f}  "
+            f"upright {row['survival_rate']:.2f}"
+        )
+    print(f"written: {Path(args.out) / 'robustness.csv'}, {Path(args.out) / 'robustness.png'}")
 
 
 def decouple_command(args: argparse.Namespace) -> None:
@@ -300,18 +325,30 @@ def add_set_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def add_malfunction_arguments(parser: argparse.ArgumentParser) -> None:
-    """A broken motor during evaluation: `--malfunction KIND --motor A,B | --branch NAME
-    --level X`."""
+def add_malfunction_arguments(parser: argparse.ArgumentParser, sweep: bool = False) -> None:
+    """A broken motor during evaluation: `--malfunction KIND --motor A,B | --branch NAME`
+    and `--level X` (or, for a sweep, `--levels X,Y,...`)."""
     parser.add_argument(
         "--malfunction",
         choices=["noise", "stuck"],
+        required=sweep,
         help="noise: Gaussian noise of std LEVEL on the motors' observed position and velocity; "
         "stuck: the motors held at LEVEL rad from their standing pose",
     )
     parser.add_argument("--motor", metavar="JOINT[,JOINT...]", help="the broken motors")
     parser.add_argument("--branch", metavar="NAME", help="or every motor of this branch")
-    parser.add_argument("--level", type=float, help="the noise's std, or the stuck offset [rad]")
+    if sweep:
+        parser.add_argument(
+            "--levels",
+            type=float_list,
+            required=True,
+            metavar="X,Y,...",
+            help="the levels swept: noise stds, or stuck offsets [rad]",
+        )
+    else:
+        parser.add_argument(
+            "--level", type=float, help="the noise's std, or the stuck offset [rad]"
+        )
 
 
 def add_run_arguments(parser: argparse.ArgumentParser) -> None:
@@ -428,6 +465,17 @@ def build_parser() -> argparse.ArgumentParser:
     decoupling.add_argument("--json", action="store_true", help="print the record as JSON")
     decoupling.set_defaults(run=decouple_command)
 
+    robustness = commands.add_parser(
+        "robustness", help="sweep a broken motor's level over runs of one env (CSV and plot)"
+    )
+    robustness.add_argument("runs", nargs="+", help="run directories of one env")
+    add_malfunction_arguments(robustness, sweep=True)
+    robustness.add_argument("--num-envs", type=positive_int, default=64)
+    robustness.add_argument("--episodes", type=positive_int, default=1)
+    robustness.add_argument("--seed", type=int, default=1)
+    robustness.add_argument("--out", required=True, help="directory for robustness.csv/.png")
+    robustness.set_defaults(run=robustness_command)
+
     plot = commands.add_parser("plot", help="learning curves of several runs on the same axes")
     plot.add_argument("runs", nargs="+", help="run directories")
     plot.add_argument("--out", default="learning_curves.png", help="image file to write")
@@ -467,6 +515,15 @@ def build_parser() -> argparse.ArgumentParser:
     add_set_argument(bench)
     bench.set_defaults(run=bench_command)
     return parser
+
+
+def float_list(text: str) -> list[float]:
+    try:
+        return [float(part) for part in text.split(",") if part.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected numbers separated by commas, got {text}"
+        ) from None
 
 
 def positive_int(text: str) -> int:
