@@ -218,6 +218,27 @@ def broken_motors(args: argparse.Namespace) -> dict[str, Any]:
     }
 
 
+def compare_command(args: argparse.Namespace) -> None:
+    """Trains the missing runs of algorithms x seeds on one env; curves and a table."""
+    from mademos.compare import compare
+    from mademos.config import parse_assignment
+
+    assignments = dict(parse_assignment(text) for text in args.set)
+    flags = {"runner.total_steps": args.steps, "runner.num_envs": args.num_envs}
+    markdown = compare(
+        args.env,
+        args.algos,
+        args.seeds,
+        args.out,
+        flags={k: v for k, v in flags.items() if v is not None},
+        assignments=assignments,
+        num_envs=args.eval_envs,
+        episodes=args.episodes,
+    )
+    print(markdown, end="")
+    print(f"written: {Path(args.out) / 'comparison.md'}, {Path(args.out) / 'learning_curves.png'}")
+
+
 def robustness_command(args: argparse.Namespace) -> None:
     """Sweeps a malfunction's level over runs of one env; writes a CSV and a plot."""
     from mademos.robustness import sweep
@@ -340,7 +361,7 @@ def add_malfunction_arguments(parser: argparse.ArgumentParser, sweep: bool = Fal
     if sweep:
         parser.add_argument(
             "--levels",
-            type=float_list,
+            type=number_list(float),
             required=True,
             metavar="X,Y,...",
             help="the levels swept: noise stds, or stuck offsets [rad]",
@@ -465,6 +486,24 @@ def build_parser() -> argparse.ArgumentParser:
     decoupling.add_argument("--json", action="store_true", help="print the record as JSON")
     decoupling.set_defaults(run=decouple_command)
 
+    comparison = commands.add_parser(
+        "compare", help="train algorithms x seeds on one env (reusing runs); curves and a table"
+    )
+    comparison.add_argument("--env", required=True, help="a registered env")
+    comparison.add_argument(
+        "--algos", type=name_list(ALGORITHMS), default=list(ALGORITHMS), metavar="A,B,..."
+    )
+    comparison.add_argument("--seeds", type=number_list(int), default=[0, 1, 2], metavar="0,1,2")
+    comparison.add_argument("--steps", type=positive_int, help="env steps per run")
+    comparison.add_argument("--num-envs", type=positive_int, help="robots per training run")
+    comparison.add_argument(
+        "--eval-envs", type=positive_int, default=64, help="robots per evaluation (default: 64)"
+    )
+    comparison.add_argument("--episodes", type=positive_int, default=1)
+    comparison.add_argument("--out", required=True, help="the runs' directory (reused)")
+    add_set_argument(comparison)
+    comparison.set_defaults(run=compare_command)
+
     robustness = commands.add_parser(
         "robustness", help="sweep a broken motor's level over runs of one env (CSV and plot)"
     )
@@ -517,13 +556,31 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def float_list(text: str) -> list[float]:
-    try:
-        return [float(part) for part in text.split(",") if part.strip()]
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected numbers separated by commas, got {text}"
-        ) from None
+def name_list(choices) -> Any:
+    def parse(text: str) -> list[str]:
+        names = [part.strip() for part in text.split(",") if part.strip()]
+        unknown = [n for n in names if n not in choices]
+        if unknown or not names:
+            raise argparse.ArgumentTypeError(
+                f"unknown {', '.join(unknown) or 'empty list'}; choose from {', '.join(choices)}"
+            )
+        return names
+
+    return parse
+
+
+def number_list(kind: type) -> Any:
+    """An argparse type: numbers of `kind` (int, float) separated by commas."""
+
+    def parse(text: str) -> list:
+        try:
+            return [kind(part) for part in text.split(",") if part.strip()]
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected {kind.__name__} values separated by commas, got {text}"
+            ) from None
+
+    return parse
 
 
 def positive_int(text: str) -> int:

@@ -46,6 +46,32 @@ def learning_curve(runs: dict[str, dict[str, list[float]]], path: Path, title: s
     figure.savefig(path, dpi=110)
 
 
+def seed_spread_curves(
+    groups: dict[str, list[dict[str, list[float]]]], path: Path, title: str = ""
+) -> None:
+    """Mean episode return and forward velocity against env steps per group (algorithm) of
+    runs (seeds), shaded between their min and max; runs are cut to the shortest."""
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=(11, 4), layout="constrained")
+    axes = figure.subplots(1, 2)
+    for label, runs in groups.items():
+        length = min(len(m["env_steps"]) for m in runs)
+        steps = np.asarray(runs[0]["env_steps"][:length])
+        for axis, column in zip(axes, ("episode_return", "forward_velocity"), strict=True):
+            values = np.array([m[column][:length] for m in runs])
+            axis.plot(steps, np.nanmean(values, axis=0), label=f"{label} ({len(runs)} seeds)")
+            axis.fill_between(
+                steps, np.nanmin(values, axis=0), np.nanmax(values, axis=0), alpha=0.2
+            )
+    for axis, name in zip(axes, ("mean episode return", "forward velocity [m/s]"), strict=True):
+        axis.set(xlabel="env steps", title=name)
+        axis.grid(alpha=0.3)
+        axis.legend(fontsize=8)
+    figure.suptitle(title)
+    figure.savefig(path, dpi=110)
+
+
 def connection_grid(
     metrics: dict[str, list[float]], branches: Sequence[str], path: Path, threshold: float
 ) -> None:

@@ -124,7 +124,10 @@ class RunDir:
     # -- plots ---------------------------------------------------------------------------------
 
     def plot(self, name: str) -> Path:
-        """plots/<name>, its folder made."""
-        folder = self.path / PLOTS
-        folder.mkdir(exist_ok=True)
-        return folder / name
+        """plots/<name>, its folder made (for writing)."""
+        self.plot_path(name).parent.mkdir(exist_ok=True)
+        return self.plot_path(name)
+
+    def plot_path(self, name: str) -> Path:
+        """plots/<name> (for reading: the end of a run draws learning_curve.png)."""
+        return self.path / PLOTS / name

@@ -1,0 +1,39 @@
+"""`mademos compare`: missing runs trained, finished ones reused, curves and a table."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from mademos.cli import main
+
+
+def test_compare_trains_what_is_missing_and_reuses_what_is_there(tmp_path, capsys):
+    out = tmp_path / "runs"
+    args = ["compare", "--env", "quadruped_flat", "--algos", "demos,ppo", "--seeds", "0,1"]
+    options = ["--steps", "96", "--num-envs", "4", "--eval-envs", "2", "--out", str(out)]
+    settings = ["--set", "runner.progress=false", "--set", "runner.precision=float32"]
+    assert main([*args, *options, *settings]) == 0
+    names = sorted(p.name for p in out.iterdir() if p.is_dir())
+    assert names == [f"quadruped_flat-{a}-s{s}" for a in ("demos", "ppo") for s in (0, 1)]
+    markdown = (out / "comparison.md").read_text()
+    assert "| demos | 0,1 | 0.0M |" in markdown and "| ppo | 0,1 |" in markdown
+    assert len(json.loads((out / "comparison.json").read_text())) == 4
+    assert (out / "learning_curves.png").stat().st_size > 0
+    seed_of = json.loads((out / "comparison.json").read_text())[1]["seed"]
+    assert seed_of == 1
+    checkpoint = out / "quadruped_flat-demos-s0" / "checkpoints" / "last.pt"
+    before = checkpoint.stat().st_mtime_ns
+    capsys.readouterr()
+    assert main([*args, *options, *settings]) == 0  # all finished: nothing trains again
+    assert checkpoint.stat().st_mtime_ns == before
+    assert "| demos |" in capsys.readouterr().out
+
+
+def test_an_unknown_algorithm_is_refused(tmp_path, capsys):
+    args = ["compare", "--env", "quadruped_flat", "--algos", "demos,sac", "--out", str(tmp_path)]
+    with pytest.raises(SystemExit) as stop:
+        main(args)
+    assert stop.value.code == 2
+    assert "unknown sac; choose from demos, ppo, mappo" in capsys.readouterr().err
