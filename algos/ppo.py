@@ -17,6 +17,8 @@ from mademos.algos.critic import Critic
 from mademos.algos.normalizer import RunningNormalizer
 from mademos.algos.storage import RolloutStorage
 
+RATIOS = ("auto", "joint", "per_agent")
+
 
 @dataclass
 class PPOConfig:
@@ -37,6 +39,10 @@ class PPOConfig:
         init_std: initial action standard deviation.
         demos_lambda: weight of the decentralization objective J_de (demos only).
         demos_p: the p of its L-p norm.
+        ratio: the surrogate's probability ratio: `joint` (one over the robot's whole action),
+            `per_agent` (one per agent over its own action, each clipped: MAPPO as Yu et al.
+            define it) or `auto`, the algorithm's (per_agent for mappo, joint for ppo and
+            demos, whose agents all act on every motor).
     """
 
     steps_per_env: int = 24
@@ -54,6 +60,7 @@ class PPOConfig:
     init_std: float = 1.0
     demos_lambda: float = 0.01
     demos_p: float = 2.0
+    ratio: str = "auto"
 
     def __post_init__(self):
         if self.learning_rate <= 0:
@@ -66,6 +73,8 @@ class PPOConfig:
             raise ValueError("clip, max_grad_norm and init_std must be positive")
         if self.demos_lambda < 0 or self.demos_p < 1:
             raise ValueError("demos_lambda must be >= 0 and demos_p >= 1")
+        if self.ratio not in RATIOS:
+            raise ValueError(f"ratio must be one of {', '.join(RATIOS)}, got '{self.ratio}'")
 
 
 @dataclass(frozen=True)
@@ -92,6 +101,28 @@ def surrogate_loss(
     ratio = torch.exp(log_probs - old_log_probs)
     clipped = ratio.clamp(1.0 - clip, 1.0 + clip)
     return -torch.min(ratio * advantages, clipped * advantages).mean()
+
+
+def per_agent_surrogate_loss(
+    log_probs: torch.Tensor,
+    old_log_probs: torch.Tensor,
+    agent_motors: torch.Tensor,
+    advantages: torch.Tensor,
+    clip: float,
+) -> torch.Tensor:
+    """MAPPO's clipped surrogate (Yu et al.): one ratio per agent over its own motors,
+    r_i = exp(sum_{m in M_i} log p(a_m) - log p_old(a_m)), each clipped;
+    -mean over samples and agents of min(r_i A, clip(r_i, 1 +- clip) A).
+
+    Args:
+        log_probs, old_log_probs: [B, n] per-motor log densities of the taken actions.
+        agent_motors: [g, n] 1 where motor m is in agent i's action.
+        advantages: [B] (shared by the agents: one reward).
+    """
+    ratio = torch.exp((log_probs - old_log_probs) @ agent_motors.T)  # [B, g]
+    clipped = ratio.clamp(1.0 - clip, 1.0 + clip)
+    shared = advantages[:, None]
+    return -torch.min(ratio * shared, clipped * shared).mean()
 
 
 def value_loss(
@@ -157,6 +188,7 @@ class PPO:
         actor_critic: the actor-critic being trained, already on its device.
         config: hyperparameters.
         extra_loss: the algorithm's extra term (its registry entry's), or None.
+        agent_motors: [g, n] each agent's motors, for per-agent ratios; None: one joint ratio.
         bfloat16: run the networks' matrix products in bfloat16 (parameters, losses and the
             optimizer stay float32).
         compiled: compute the losses (and their backward) with torch.compile.
@@ -167,10 +199,12 @@ class PPO:
         actor_critic: ActorCritic,
         config: PPOConfig,
         extra_loss: ExtraLoss | None = None,
+        agent_motors: torch.Tensor | None = None,
         bfloat16: bool = False,
         compiled: bool = False,
     ):
         self.actor_critic, self.config, self.bfloat16 = actor_critic, config, bfloat16
+        self.agent_motors = agent_motors
         self.extra_loss = extra_loss if extra_loss and extra_loss.weight(config) > 0 else None
         self.device = next(actor_critic.parameters()).device
         self.learning_rate = config.learning_rate
@@ -196,11 +230,23 @@ class PPO:
             mean = actor(batch["obs"]).float()
         std = actor.log_std.exp().expand_as(mean)
         distribution = torch.distributions.Normal(mean, std)
-        log_probs = distribution.log_prob(batch["actions"]).sum(dim=-1)
+        motor_log_probs = distribution.log_prob(batch["actions"])
         advantages = batch["advantages"]
         advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8)
+        if self.agent_motors is None:
+            log_probs = motor_log_probs.sum(dim=-1)
+            surrogate = surrogate_loss(log_probs, batch["log_probs"], advantages, c.clip)
+        else:
+            old = torch.distributions.Normal(batch["means"], batch["stds"])
+            surrogate = per_agent_surrogate_loss(
+                motor_log_probs,
+                old.log_prob(batch["actions"]),
+                self.agent_motors,
+                advantages,
+                c.clip,
+            )
         terms = {
-            "surrogate": surrogate_loss(log_probs, batch["log_probs"], advantages, c.clip),
+            "surrogate": surrogate,
             "value": value_loss(
                 self.actor_critic.critic(batch["states"]).float(),
                 batch["values"],

@@ -36,6 +36,7 @@ class Algorithm:
         measures_connections: the collector measures DEMOS's connection strengths C [b, b]
             and S [b, n] during rollouts (the actor has `branch_motors`), and the trainer
             draws them.
+        per_agent_ratio: PPO's ratio is per agent (`PPOConfig.ratio` "auto" takes this).
     """
 
     name: str
@@ -46,6 +47,11 @@ class Algorithm:
     local_inputs: bool
     extra_loss: ExtraLoss | None = None
     measures_connections: bool = False
+    per_agent_ratio: bool = False
+
+    def uses_per_agent_ratio(self, ratio: str) -> bool:
+        """Whether PPO's `ratio` setting (auto, joint, per_agent) means per-agent ratios."""
+        return self.per_agent_ratio if ratio == "auto" else ratio == "per_agent"
 
     def make_actor(
         self,
@@ -100,6 +106,7 @@ ALGORITHMS: dict[str, Algorithm] = {
             action_mode="local",
             actor_hidden=(256, 128, 64),
             local_inputs=True,
+            per_agent_ratio=True,
         ),
     )
 }

@@ -103,7 +103,12 @@ class Trainer:
         self.bfloat16 = use_bfloat16(r.precision, self.device)
         compiled = r.compile and self.iterations >= COMPILE_MIN_ITERATIONS
         self.ppo = PPO(
-            self.actor_critic, config.ppo, self.algorithm.extra_loss, self.bfloat16, compiled
+            self.actor_critic,
+            config.ppo,
+            self.algorithm.extra_loss,
+            self._agent_motors() if self.algorithm.uses_per_agent_ratio(config.ppo.ratio) else None,
+            self.bfloat16,
+            compiled,
         )
         self.generator = torch.Generator().manual_seed(r.seed)
         self.storage = RolloutStorage(
@@ -214,6 +219,14 @@ class Trainer:
         if self.wandb is not None:
             self.wandb.log(row, step=int(row["env_steps"]))
         return row
+
+    def _agent_motors(self) -> torch.Tensor:
+        """[agents, n] 1 where a motor is in the agent's action (its action mode's)."""
+        index = self.env.actions.motor_index
+        motors = torch.zeros(len(index), self.env.robot.num_motors, device=self.device)
+        for i, agent in enumerate(self.env.agents):
+            motors[i, index[agent]] = 1.0
+        return motors
 
     def _decouple_when_due(self) -> None:
         """Cuts the weak connections once, in the iteration that crosses `decouple_at`, from

@@ -454,14 +454,71 @@ def test_before_the_first_step_the_update_sees_the_rollout_policy(
         ratios.append(torch.exp(log_probs - old_log_probs).detach())
         return surrogate(log_probs, old_log_probs, advantages, clip)
 
+    per_agent = ppo_module.per_agent_surrogate_loss
+
+    def recording_per_agent(log_probs, old_log_probs, motors, advantages, clip):
+        ratios.append(torch.exp((log_probs - old_log_probs) @ motors.T).detach())
+        return per_agent(log_probs, old_log_probs, motors, advantages, clip)
+
     monkeypatch.setattr(ppo_module, "surrogate_loss", recording)
+    monkeypatch.setattr(ppo_module, "per_agent_surrogate_loss", recording_per_agent)
     batch = next(trainer.storage.minibatches(4, 1, torch.Generator().manual_seed(0)))
     terms = trainer.ppo.minibatch_losses(batch)
     (ratio,) = ratios
-    assert ratio.shape == (96,)
+    agents = 4 if algo == "mappo" else None  # mappo: one ratio per leg
+    assert ratio.shape == ((96,) if agents is None else (96, agents))
     # the rollout's log-prob comes from the noise, the update's from (a - mu) / sigma: they
     # differ by float32 rounding only (measured 4e-6 in both precisions: bfloat16 runs the
     # same bfloat16 products in both passes); a bfloat16 rollout with a float32 update
     # differs by 2e-4 to 6e-4 (measured), which this tolerance catches
-    torch.testing.assert_close(ratio, torch.ones(96), atol=5e-5, rtol=0)
+    torch.testing.assert_close(ratio, torch.ones_like(ratio), atol=5e-5, rtol=0)
     assert abs(float(terms["kl"])) < 1e-6
+
+
+def test_the_per_agent_surrogate_clips_each_agents_own_ratio():
+    new = torch.tensor([[0.1, 0.3, -0.2], [0.0, -0.6, 0.5]])
+    old = torch.zeros(2, 3)
+    agents = torch.tensor([[1.0, 0.0, 0.0], [0.0, 1.0, 1.0]])  # A: motor 0, B: motors 1 and 2
+    advantages = torch.tensor([1.0, -2.0])
+    clip = 0.2
+    expected = 0.0
+    for b in range(2):
+        for motors in ([0], [1, 2]):
+            ratio = math.exp(float(new[b, motors].sum()))
+            clipped = min(max(ratio, 1 - clip), 1 + clip)
+            expected += min(ratio * advantages[b].item(), clipped * advantages[b].item())
+    got = ppo_module.per_agent_surrogate_loss(new, old, agents, advantages, clip)
+    assert float(got) == pytest.approx(-expected / 4)
+    # one agent over every motor is the joint ratio
+    joint = surrogate_loss(new.sum(dim=1), old.sum(dim=1), advantages, clip)
+    one = ppo_module.per_agent_surrogate_loss(new, old, torch.ones(1, 3), advantages, clip)
+    assert float(one) == pytest.approx(float(joint))
+
+
+def test_ppo_with_agent_motors_uses_the_per_agent_surrogate(monkeypatch):
+    policy, storage = tiny_update_setup()
+    agents = torch.tensor([[1.0, 0.0, 0.0], [0.0, 1.0, 1.0]])
+    seen = []
+    original = ppo_module.per_agent_surrogate_loss
+
+    def recording(new, old, motors, advantages, clip):
+        seen.append(motors)
+        batch = first_minibatch(storage)
+        stored = torch.distributions.Normal(batch["means"], batch["stds"])
+        torch.testing.assert_close(old.sum(dim=1), stored.log_prob(batch["actions"]).sum(dim=1))
+        return original(new, old, motors, advantages, clip)
+
+    monkeypatch.setattr(ppo_module, "per_agent_surrogate_loss", recording)
+    PPO(policy, PPOConfig(**COEFS), agent_motors=agents).minibatch_losses(first_minibatch(storage))
+    assert len(seen) == 1 and torch.equal(seen[0], agents)
+    PPO(policy, PPOConfig(**COEFS)).minibatch_losses(first_minibatch(storage))
+    assert len(seen) == 1  # no agent motors: the joint ratio
+
+
+def test_the_ratio_setting_and_the_algorithms_default():
+    assert algorithm("mappo").uses_per_agent_ratio("auto")
+    assert not algorithm("mappo").uses_per_agent_ratio("joint")
+    assert not algorithm("demos").uses_per_agent_ratio("auto")
+    assert algorithm("ppo").uses_per_agent_ratio("per_agent")
+    with pytest.raises(ValueError, match="ratio must be one of auto, joint, per_agent"):
+        PPOConfig(ratio="both")
