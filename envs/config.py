@@ -165,6 +165,7 @@ class DomainRandConfig:
 
 
 MALFUNCTION_KINDS = ("noise", "stuck")
+LAST_ACTIONS = ("applied", "own", "none")
 
 
 @dataclass
@@ -213,6 +214,10 @@ class EnvConfig:
         terrain: heightfield terrain, or None for a flat plane.
         curriculum: move robots between terrain levels by how far they walk.
         malfunctions: broken motors (robustness tests).
+        last_action: what the `last_action` observation holds: `applied`, the action the
+            robot applied (the sum of every agent's output on the motor, clipped); `own`, the
+            branch's own output on its motors (the multi-agent views report it; branches may
+            not share motors); `none`, no last-action observation.
     """
 
     robot: str = "quadruped"
@@ -232,10 +237,15 @@ class EnvConfig:
     terrain: TerrainConfig | None = None
     curriculum: bool = True
     malfunctions: list[MalfunctionConfig] = field(default_factory=list)
+    last_action: str = "applied"
 
     def __post_init__(self):
         if self.episode_length_s <= 0:
             raise ValueError("episode_length_s must be positive")
+        if self.last_action not in LAST_ACTIONS:
+            raise ValueError(
+                f"last_action must be one of {', '.join(LAST_ACTIONS)}, got '{self.last_action}'"
+            )
 
     @property
     def dt(self) -> float:

@@ -37,6 +37,8 @@ from mademos.envs.terrain import Terrain
 from mademos.errors import ConfigError
 from mademos.robot import Robot
 
+ADDED_LATER = ("own_actions",)  # EpisodeState fields older saved states lack (zeros then)
+
 
 @dataclasses.dataclass
 class EpisodeState:
@@ -46,6 +48,8 @@ class EpisodeState:
     Attributes:
         actions: [N, n] the actions applied in the last step (clipped to the action space).
         last_actions: [N, n] the step before's.
+        own_actions: [N, n] each motor's branch's own output in the last step, as the
+            multi-agent view reported it (`last_action: own`).
         episode_step: [N] control steps since each robot's reset.
         origins: [N, 3] where each robot started its episode.
         obs: [N, D] the last observations.
@@ -53,6 +57,7 @@ class EpisodeState:
 
     actions: np.ndarray
     last_actions: np.ndarray
+    own_actions: np.ndarray
     episode_step: np.ndarray
     origins: np.ndarray
     obs: np.ndarray
@@ -62,6 +67,7 @@ class EpisodeState:
         return cls(
             actions=np.zeros((num_envs, num_motors)),
             last_actions=np.zeros((num_envs, num_motors)),
+            own_actions=np.zeros((num_envs, num_motors)),
             episode_step=np.zeros(num_envs, dtype=np.int64),
             origins=np.zeros((num_envs, 3)),
             obs=np.zeros((num_envs, obs_dim), dtype=np.float32),
@@ -72,6 +78,9 @@ class EpisodeState:
 
     def load_state_dict(self, state: dict[str, np.ndarray]) -> None:
         for f in dataclasses.fields(self):
+            if f.name in ADDED_LATER and f.name not in state:
+                getattr(self, f.name)[:] = 0.0  # a state saved before the field existed
+                continue
             getattr(self, f.name)[:] = state[f.name]
 
 
@@ -127,8 +136,17 @@ class LocomotionEnv:
         self.randomization = Randomization(config.domain_rand, self.sim, self.dt)
         self.malfunctions = Malfunctions(self.robot.motors, self.sim)
         self.layout = ObservationLayout(
-            self.robot.motors, self.robot.branches, config.commands.random
+            self.robot.motors,
+            self.robot.branches,
+            config.commands.random,
+            last_action=config.last_action != "none",
         )
+        if config.last_action == "own" and self.robot.shared_motors():
+            raise ConfigError(
+                "last_action: own needs branches that share no motor; shared: "
+                + ", ".join(self.robot.shared_motors())
+            )
+        self._own_reported = False
         self.state_dim = privileged_dim(self.layout.global_dim, len(self.robot.feet))
         self.gait = ReferenceGait(
             config.gait, self.robot.motors, self.default_pose, self.robot.feet
@@ -220,6 +238,14 @@ class LocomotionEnv:
         """Applies actions [N, n]; returns (obs [N, D], reward [N], terminated [N],
         truncated [N], info)."""
         actions = self._checked_actions(actions)
+        if self.config.last_action == "own":
+            if not self._own_reported:
+                raise RuntimeError(
+                    "this env observes each branch's own last output (last_action: own): step "
+                    "it through its multi-agent view (BatchedMultiAgentEnv, the PettingZoo "
+                    "env), which reports them"
+                )
+            self._own_reported = False
         episode = self.episode
         episode.last_actions[:] = episode.actions
         np.minimum(np.maximum(actions, self.action_low), self.action_high, out=episode.actions)
@@ -299,6 +325,7 @@ class LocomotionEnv:
         self.sim.state[ids, self.sim.slices["qpos"]] = qpos
         self.episode.actions[ids] = 0.0
         self.episode.last_actions[ids] = 0.0
+        self.episode.own_actions[ids] = 0.0
         self.episode.episode_step[ids] = 0
         self.commands.reset(ids, self.rng)
 
@@ -360,8 +387,11 @@ class LocomotionEnv:
             "clock": ReferenceGait.clock_observation(phase),
             "joint_pos": q - self.default_pose,
             "joint_vel": qd * self.config.dof_vel_scale,
-            "last_action": self.episode.actions[ids],
         }
+        if self.config.last_action == "applied":
+            groups["last_action"] = self.episode.actions[ids]
+        elif self.config.last_action == "own":
+            groups["last_action"] = self.episode.own_actions[ids]
         if "command" in self.layout.slices:
             groups["command"] = self.commands.values[ids]
         return self.layout.assemble(groups)
@@ -454,6 +484,12 @@ class LocomotionEnv:
                 f"{robot}, motor '{self.robot.motors[motor]}')"
             )
         return actions
+
+    def report_own_actions(self, own: np.ndarray) -> None:
+        """Each motor's branch's own output [N, n] in the step about to be taken, for the
+        `last_action: own` observation (the multi-agent view calls this)."""
+        self.episode.own_actions[:] = own
+        self._own_reported = True
 
     def _break(self, malfunction: MalfunctionConfig) -> None:
         """Applies one configured malfunction; a motor or branch it names that the robot does

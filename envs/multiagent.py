@@ -64,6 +64,19 @@ class BranchActions:
         }
         self.low = {a: env.action_low[i] for a, i in self.motor_index.items()}
         self.high = {a: env.action_high[i] for a, i in self.motor_index.items()}
+        # each agent's own branch motors: where they sit in its action, and in the robot's
+        branch = {a: env.robot.motor_indices(a) for a in self.agents}
+        self._own = {
+            a: (branch[a] if mode == "global" else np.arange(len(branch[a])), branch[a])
+            for a in self.agents
+        }
+
+    def own_outputs(self, actions: Mapping[str, np.ndarray], batch: int) -> np.ndarray:
+        """[N, n]: on each motor, its branch's own output (branches sharing no motor)."""
+        own = np.zeros((batch, self.num_motors))
+        for agent, (within, motors) in self._own.items():
+            own[:, motors] = np.asarray(actions[agent])[:, within]
+        return own
 
     def space(self, agent: str) -> gym.spaces.Box:
         return gym.spaces.Box(
@@ -164,9 +177,10 @@ class BatchedMultiAgentEnv:
         """Takes {agent: [N, m_i]}; returns five dicts keyed by agent: observations [N, d_i],
         rewards [N] (shared), terminations [N], truncations [N], infos (the env's step info,
         including the global `final_obs` rows of robots that were reset)."""
-        obs, reward, terminated, truncated, info = self.env.step(
-            self.actions.combine(actions, self.num_envs)
-        )
+        combined = self.actions.combine(actions, self.num_envs)  # checks the actions first
+        if self.env.config.last_action == "own":
+            self.env.report_own_actions(self.actions.own_outputs(actions, self.num_envs))
+        obs, reward, terminated, truncated, info = self.env.step(combined)
         observations = self.split(obs)
         return (
             observations,

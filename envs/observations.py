@@ -13,9 +13,9 @@ PER_MOTOR = ("joint_pos", "joint_vel", "last_action")
 
 class ObservationLayout:
     """The global observation is [gravity (3), clock (2), joint_pos (n), joint_vel (n),
-    last_action (n)] plus [command (3)] when velocity commands are on: 5 + 3n (+3) dims.
-    A branch with k motors sees gravity, clock, its own k entries of each per-motor group (in
-    motor order) and the command: 5 + 3k (+3) dims.
+    last_action (n)] plus [command (3)] when velocity commands are on: 5 + 3n (+3) dims
+    (without `last_action`: 5 + 2n). A branch with k motors sees gravity, clock, its own k
+    entries of each per-motor group (in motor order) and the command: 5 + 3k (+3) dims.
 
     Attributes:
         global_dim: D, the global observation size.
@@ -23,9 +23,16 @@ class ObservationLayout:
         branch_index: branch name -> [5 + 3k (+3)] indices into the global observation.
     """
 
-    def __init__(self, motors: Sequence[str], branches: Mapping[str, Sequence[str]], command: bool):
+    def __init__(
+        self,
+        motors: Sequence[str],
+        branches: Mapping[str, Sequence[str]],
+        command: bool,
+        last_action: bool = True,
+    ):
         n = len(motors)
-        sizes = {"gravity": 3, "clock": 2, **dict.fromkeys(PER_MOTOR, n)}
+        per_motor = PER_MOTOR if last_action else PER_MOTOR[:2]
+        sizes = {"gravity": 3, "clock": 2, **dict.fromkeys(per_motor, n)}
         if command:
             sizes["command"] = 3
         self.slices, start = {}, 0
@@ -37,7 +44,7 @@ class ObservationLayout:
         for branch, joints in branches.items():
             motor_ids = np.array([motors.index(j) for j in joints])
             parts = [np.arange(self.slices[g].start, self.slices[g].stop) for g in SHARED]
-            parts += [self.slices[g].start + motor_ids for g in PER_MOTOR]
+            parts += [self.slices[g].start + motor_ids for g in per_motor]
             if command:
                 parts.append(np.arange(self.slices["command"].start, self.slices["command"].stop))
             self.branch_index[branch] = np.concatenate(parts)

@@ -45,15 +45,16 @@ def measure_connections(
     step, as in training but without exploration noise."""
     actor, normalizer = run.actor_critic.actor, run.actor_critic.obs_normalizer
     meter = ConnectionMeter(actor.branch_motors, run.config.ppo.demos_p)
-    env = run.make_env(num_envs, view="robots")
+    env = run.make_env(num_envs)  # the multi-agent view: each agent acts on every motor
     motors = list(env.robot.motors)
     try:
         obs, _ = env.reset(seed=seed)
-        for _ in range(steps or env.max_episode_steps):
+        for _ in range(steps or env.env.max_episode_steps):
             with torch.no_grad(), torch_threads(POLICY_THREADS):
-                outputs = actor.branch_outputs(normalizer(torch.as_tensor(obs)))
+                outputs = actor.branch_outputs(normalizer(torch.as_tensor(env.merge(obs))))
                 meter.add(*meter.measure(outputs))
-            obs, *_ = env.step(outputs.sum(dim=1).double().numpy())
+            actions = {a: outputs[:, i].double().numpy() for i, a in enumerate(env.agents)}
+            obs, *_ = env.step(actions)
     finally:
         env.close()
     return Measurement(meter.strength(), meter.motor(), motors)

@@ -247,10 +247,13 @@ def evaluate(
     three with `_ci95`, the half-width of its 95% confidence interval over the robots'
     episodes (normal approximation; the velocity's from each robot-episode's own mean).
     """
-    env = run.make_env(num_envs, view="robots", **env_overrides)
+    # the multi-agent view the run trained in: it reports what an env with `last_action: own`
+    # observes
+    env = run.make_env(num_envs, view="agents", **env_overrides)
+    robots, first = env.env, env.agents[0]
     try:
         options = None if terrain_level is None else {"terrain_level": terrain_level}
-        steps = env.max_episode_steps if seconds is None else round(seconds / env.dt)
+        steps = robots.max_episode_steps if seconds is None else round(seconds / robots.dt)
         velocity, returns, alive_steps, upright, target = [], [], [], [], []
         for episode in range(episodes):
             try:
@@ -259,9 +262,10 @@ def evaluate(
                 raise MademosError(f"env '{run.config.env_name}': {err}") from err
             fell = np.zeros(num_envs, dtype=bool)
             moved, earned, alive_for = np.zeros(num_envs), np.zeros(num_envs), np.zeros(num_envs)
-            target.append(float(env.commands.values[:, 0].mean()))
+            target.append(float(robots.commands.values[:, 0].mean()))
             for _ in range(steps):
-                obs, reward, terminated, _, info = env.step(run.policy(obs))
+                obs, rewards, terminations, _, infos = env.step(run.policy(obs))
+                reward, terminated, info = rewards[first], terminations[first], infos[first]
                 alive = ~fell
                 moved += np.where(alive, info["forward_velocity"], 0.0)
                 earned += np.where(alive, reward, 0.0)

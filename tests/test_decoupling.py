@@ -12,7 +12,7 @@ import torch
 
 from mademos.cli import main
 from mademos.decoupling import decouple_run
-from mademos.run import load_run
+from mademos.run import evaluate, load_run
 from mademos.training import train_config
 from mademos.training.trainer import Trainer
 from tests.conftest import FLOAT32
@@ -162,3 +162,19 @@ def test_decoupling_during_training_keeps_removed_outputs_zero_and_without_gradi
 def test_decouple_at_needs_demos():
     with pytest.raises(Exception, match="decouple_at needs demos"):
         train_config.resolve("ppo", "quadruped_flat", assignments={"decouple_at": 100})
+
+
+@pytest.mark.parametrize("last_action", ["own", "none"])
+def test_a_run_with_another_last_action_trains_evaluates_and_decouples(last_action, tmp_path):
+    flags = {"runner.num_envs": 8, "runner.total_steps": 8 * 24, "runner.progress": False}
+    assignments = {**FLOAT32, "env.last_action": last_action}
+    config = train_config.resolve("demos", "quadruped_flat", flags=flags, assignments=assignments)
+    trainer = Trainer(config, tmp_path / "run")
+    trainer.train()
+    trainer.close()
+    record = decouple_run(tmp_path / "run", **QUICK)
+    assert record["subsets"]
+    run = load_run(tmp_path / "run", checkpoint="decoupled")
+    assert run.config.env.last_action == last_action
+    report = evaluate(run, num_envs=2, seconds=0.5)
+    assert 0.0 <= report["survival_rate"] <= 1.0

@@ -186,6 +186,11 @@ class Robot:
         """Indices [len(branch)] into `motors` of a branch's motors."""
         return np.array([self._motor_order[m] for m in self.branches[branch]], dtype=np.int64)
 
+    def shared_motors(self) -> list[str]:
+        """Motors on more than one branch, in motor order."""
+        counts = {m: sum(m in joints for joints in self.branches.values()) for m in self.motors}
+        return [m for m in self.motors if counts[m] > 1]
+
     def branch_leaf(self, branch: str) -> str:
         """The leaf link whose root path holds the most of the branch's motors (its end)."""
         motors = set(self.branches[branch])

@@ -1,12 +1,14 @@
 """Observations: the layout's groups and branch indices, the env's observation against MuJoCo's
-state group by group, each agent's local view, and motor noise touching only its motor."""
+state group by group, each agent's local view, motor noise touching only its motor, and the
+three kinds of last-action observation."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from mademos.envs import make
+from mademos import ConfigError
+from mademos.envs import BatchedMultiAgentEnv, make
 from mademos.envs.observations import ObservationLayout
 
 from .test_locomotion import axis_quat, mj_data, set_base, zeros
@@ -133,3 +135,58 @@ def test_motor_noise_changes_only_that_motors_position_and_velocity():
     np.testing.assert_array_equal(noisy.step(zeros(noisy))[0], clean.step(zeros(clean))[0])
     for env in (clean, noisy):
         env.close()
+
+
+def test_without_the_last_action_each_branch_sees_its_joints_only():
+    layout = ObservationLayout(["a", "b", "c"], {"x": ["c", "a"], "y": ["b"]}, False, False)
+    assert "last_action" not in layout.slices and layout.global_dim == 11
+    np.testing.assert_array_equal(layout.branch_index["x"], [0, 1, 2, 3, 4, 7, 5, 10, 8])
+    env = make("quadruped_flat", num_envs=2, last_action="none")
+    assert env.layout.global_dim == 5 + 2 * 12
+    env.close()
+
+
+def agents_env(mode, action_mode="global"):
+    return BatchedMultiAgentEnv(make("quadruped_flat", num_envs=2, last_action=mode), action_mode)
+
+
+@pytest.mark.parametrize("action_mode", ["global", "local"])
+def test_own_last_action_is_each_branchs_own_output_not_the_sum(action_mode):
+    own_env, applied_env = agents_env("own", action_mode), agents_env("applied", action_mode)
+    rng = np.random.default_rng(0)
+    actions = {a: rng.uniform(-0.2, 0.2, size=(2, own_env.actions.size[a])) for a in own_env.agents}
+    for env in (own_env, applied_env):
+        env.reset(seed=0)
+    own_obs, *_ = own_env.step(actions)
+    applied_obs, *_ = applied_env.step(actions)
+    robot = own_env.robot
+    last = slice(-len(robot.branches["FL_leg"]), None)  # the branch's last-action entries
+    for agent in own_env.agents:
+        motors = robot.motor_indices(agent)
+        mine = actions[agent] if action_mode == "local" else actions[agent][:, motors]
+        np.testing.assert_allclose(own_obs[agent][:, last], mine, rtol=1e-6)
+    summed = own_env.actions.combine(actions, 2)
+    np.testing.assert_allclose(
+        applied_obs["FL_leg"][:, last], summed[:, robot.motor_indices("FL_leg")], rtol=1e-6
+    )
+    if action_mode == "global":  # there the other legs' outputs reach the applied action
+        assert not np.allclose(own_obs["FL_leg"][:, last], applied_obs["FL_leg"][:, last])
+    own_env.close()
+    applied_env.close()
+
+
+def test_own_last_action_needs_the_multi_agent_view_and_unshared_motors():
+    env = make("quadruped_flat", num_envs=2, last_action="own")
+    env.reset(seed=0)
+    with pytest.raises(RuntimeError, match="step it through its multi-agent view"):
+        env.step(zeros(env))
+    env.close()
+    legs = {
+        f"{leg}_leg": [f"{leg}_{j}_joint" for j in ("hip", "thigh", "calf")]
+        for leg in ["FL", "FR", "RL", "RR"]
+    }
+    legs["FL_leg"].append("FR_hip_joint")
+    with pytest.raises(ConfigError, match="share no motor; shared: FR_hip_joint"):
+        make("quadruped_flat", last_action="own", branches=legs)
+    with pytest.raises(ConfigError, match="last_action must be one of applied, own, none"):
+        make("quadruped_flat", last_action="summed")
