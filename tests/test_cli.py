@@ -170,3 +170,30 @@ def test_cli_trains_evaluates_and_resumes_a_urdf_given_with_urdf(write_urdf, tmp
     assert [r["iteration"] for r in rows(run)] == ["1", "2"]
     assert main(["eval", str(run), "--num-envs", "2", "--json"]) == 0
     assert '"iteration": 2' in capsys.readouterr().out
+
+
+def test_version(capsys):
+    with pytest.raises(SystemExit) as done:
+        main(["--version"])
+    assert done.value.code == 0
+    assert capsys.readouterr().out.strip() == "mademos 0.1.0"
+
+
+def test_envs_lists_every_registered_env_with_the_sizes_its_env_has(capsys):
+    from mademos.envs import make, registered
+
+    assert main(["envs", "--json"]) == 0
+    rows = {row["env"]: row for row in json.loads(capsys.readouterr().out)}
+    assert sorted(rows) == registered()
+    env = make("humanoid_terrain")
+    row = rows["humanoid_terrain"]
+    assert row["terrain"] and row["robot"] == "humanoid" and row["motors"] == 16
+    assert row["global_obs"] == env.layout.global_dim
+    for branch, index in env.layout.branch_index.items():
+        assert row["branches"][branch] == {
+            "obs": len(index),
+            "motors": len(env.robot.branches[branch]),
+        }
+    env.close()
+    assert main(["envs"]) == 0
+    assert "quadruped_arm_terrain    quadruped_arm  terrain      15   50" in capsys.readouterr().out

@@ -33,7 +33,11 @@ def learning_curve(runs: dict[str, dict[str, list[float]]], path: Path, title: s
     figure = Figure(figsize=(11, 4), layout="constrained")
     ret, vel = figure.subplots(1, 2)
     for label, metrics in runs.items():
-        ret.plot(metrics["env_steps"], metrics["episode_return"], label=label)
+        # iterations in which no episode ended have no return: join the others, marked, so
+        # that a short run's curve is not a few isolated dots
+        steps, returns = np.asarray(metrics["env_steps"]), np.asarray(metrics["episode_return"])
+        ended = np.isfinite(returns)
+        ret.plot(steps[ended], returns[ended], marker=".", markersize=3, label=label)
         vel.plot(metrics["env_steps"], metrics["forward_velocity"], label=label)
     if runs:
         target = next(iter(runs.values()))["target_velocity"]
