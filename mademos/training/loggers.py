@@ -9,6 +9,7 @@ import csv
 import math
 import os
 import warnings
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -51,20 +52,20 @@ def _format(value: Any) -> str:
 
 
 class WandbLogger:
-    """Weights & Biases, offline unless an account is configured (WANDB_API_KEY or a login)."""
+    """Weights & Biases: project `mademos` and online when an account is configured
+    (WANDB_API_KEY or a login), offline otherwise; wandb's own WANDB_MODE, WANDB_PROJECT and
+    WANDB_ENTITY, when set, win."""
 
     def __init__(self, run_dir: Path, name: str, config: dict[str, Any], resume_id: str | None):
         self.run = None
         try:
             import wandb
 
-            mode = "online" if os.environ.get("WANDB_API_KEY") or _logged_in() else "offline"
             self.run = wandb.init(
-                project="mademos",
+                **wandb_settings(os.environ),
                 name=name,
                 dir=str(run_dir),
                 config=config,
-                mode=mode,
                 id=resume_id,
                 resume="allow" if resume_id else None,
             )
@@ -94,6 +95,17 @@ class WandbLogger:
     def _fail(self, err: Exception) -> None:
         warnings.warn(f"wandb logging switched off: {err}", stacklevel=3)
         self.run = None
+
+
+def wandb_settings(environ: Mapping[str, str]) -> dict[str, str]:
+    """The project and mode to pass to wandb.init: ours only where wandb's environment
+    variables do not say (passing them would override WANDB_PROJECT and WANDB_MODE)."""
+    settings = {}
+    if "WANDB_PROJECT" not in environ:
+        settings["project"] = "mademos"
+    if "WANDB_MODE" not in environ:
+        settings["mode"] = "online" if environ.get("WANDB_API_KEY") or _logged_in() else "offline"
+    return settings
 
 
 def _logged_in() -> bool:

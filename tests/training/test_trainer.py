@@ -3,6 +3,8 @@ precision and compilation, logging that fails."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import torch
@@ -10,6 +12,7 @@ import torch
 from mademos.algos.acceleration import network_precision
 from mademos.cli import main
 from mademos.training import train_config
+from mademos.training.loggers import wandb_settings
 from mademos.training.train_config import COMPILE_MIN_ITERATIONS
 from mademos.training.trainer import Trainer, pick_device
 from tests.training.runs import TIMING, config, rows
@@ -246,3 +249,10 @@ def test_only_runs_long_enough_to_earn_back_compiling_are_compiled(iterations, c
     assert trainer.ppo.minibatch_losses.compiled is compiled
     assert trainer.collector.act.compiled is compiled
     assert trainer.collector.rollout_values.compiled is compiled
+
+
+def test_wandb_settings_leave_wandbs_own_environment_variables_to_it(monkeypatch, tmp_path):
+    monkeypatch.setattr(Path, "home", lambda: tmp_path)  # no login here
+    assert wandb_settings({}) == {"project": "mademos", "mode": "offline"}
+    assert wandb_settings({"WANDB_API_KEY": "k"})["mode"] == "online"
+    assert wandb_settings({"WANDB_MODE": "disabled", "WANDB_PROJECT": "mine"}) == {}
