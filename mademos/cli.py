@@ -393,7 +393,9 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--num-envs", type=positive_int, help="robots simulated together")
     parser.add_argument("--steps", type=positive_int, help="total environment steps")
-    parser.add_argument("--seed", type=int)
+    parser.add_argument(
+        "--seed", type=int, help="seeds the env, torch and minibatch order (default: 0)"
+    )
     parser.add_argument(
         "--config", help="a YAML file of config values (what `mademos config` prints)"
     )
@@ -454,44 +456,75 @@ def envs_command(args: argparse.Namespace) -> None:
     print("\nterrain: any URDF on the default terrain env (mademos train --urdf PATH)")
 
 
+class DefaultsShown(argparse.HelpFormatter):
+    """Help that ends with the default of every option that has one (and does not say it)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        default = action.default
+        if default in (None, False, [], argparse.SUPPRESS) or "default" in text:
+            return text
+        shown = ",".join(map(str, default)) if isinstance(default, list) else default
+        return f"{text} (default: {shown})"
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="mademos", description=__doc__)
+    parser = argparse.ArgumentParser(
+        prog="mademos", description=__doc__, formatter_class=DefaultsShown
+    )
     parser.add_argument("--version", action="version", version=f"mademos {version('mademos')}")
     commands = parser.add_subparsers(dest="command", required=True)
-    listing = commands.add_parser("envs", help="list the registered envs and their agents")
-    listing.add_argument("--json", action="store_true")
+    listing = commands.add_parser(
+        "envs", formatter_class=DefaultsShown, help="list the registered envs and their agents"
+    )
+    listing.add_argument("--json", action="store_true", help="print JSON instead of a table")
     listing.set_defaults(run=envs_command)
-    branches = commands.add_parser("branches", help="show a robot's kinematic tree and branches")
+    branches = commands.add_parser(
+        "branches", formatter_class=DefaultsShown, help="show a robot's kinematic tree and branches"
+    )
     branches.add_argument(
         "robot", help="a bundled robot (quadruped, humanoid, quadruped_arm) or a URDF path"
     )
     branches.add_argument("--json", action="store_true", help="print JSON instead of a table")
     branches.set_defaults(run=branches_command)
 
-    train = commands.add_parser("train", help="train demos, ppo or mappo on an env")
+    train = commands.add_parser(
+        "train", formatter_class=DefaultsShown, help="train demos, ppo or mappo on an env"
+    )
     add_run_arguments(train)
     train.add_argument(
         "--run-dir", help="where to write the run (default: runs/ENV-ALGO-sSEED-TIME)"
     )
-    train.add_argument("--logger", choices=["none", "wandb"])
+    train.add_argument(
+        "--logger",
+        choices=["none", "wandb"],
+        help="where metrics go besides metrics.csv (default: none; wandb is offline without "
+        "an account)",
+    )
     train.add_argument("--resume", metavar="RUN_DIR", help="continue a stopped run")
     train.set_defaults(run=train_command)
 
     config = commands.add_parser(
-        "config", help="print the resolved training config as YAML (for --config)"
+        "config",
+        formatter_class=DefaultsShown,
+        help="print the resolved training config as YAML (for --config)",
     )
     add_run_arguments(config)
     config.set_defaults(run=config_command)
 
-    evaluation = commands.add_parser("eval", help="evaluate a run's policy for one episode")
+    evaluation = commands.add_parser(
+        "eval", formatter_class=DefaultsShown, help="evaluate a run's policy for one episode"
+    )
     evaluation.add_argument("run_dir")
     evaluation.add_argument(
         "--checkpoint",
         default="last",
         help="last, an iteration number, or decoupled (after mademos decouple)",
     )
-    evaluation.add_argument("--num-envs", type=positive_int, default=64)
-    evaluation.add_argument("--seed", type=int, default=1)
+    evaluation.add_argument(
+        "--num-envs", type=positive_int, default=64, help="robots evaluated together"
+    )
+    evaluation.add_argument("--seed", type=int, default=1, help="episode k resets with SEED + k")
     evaluation.add_argument(
         "--terrain-level",
         type=int,
@@ -499,14 +532,16 @@ def build_parser() -> argparse.ArgumentParser:
         help="start every robot on this terrain row (default: the curriculum's starting rows)",
     )
     evaluation.add_argument(
-        "--episodes", type=positive_int, default=1, help="episodes of all robots (default: 1)"
+        "--episodes", type=positive_int, default=1, help="episodes of all robots"
     )
     add_malfunction_arguments(evaluation)
-    evaluation.add_argument("--json", action="store_true")
+    evaluation.add_argument("--json", action="store_true", help="print the report as JSON")
     evaluation.set_defaults(run=eval_command)
 
     decoupling = commands.add_parser(
-        "decouple", help="cut a demos run's weak connections; find its independent subsets"
+        "decouple",
+        formatter_class=DefaultsShown,
+        help="cut a demos run's weak connections; find its independent subsets",
     )
     decoupling.add_argument("run_dir")
     decoupling.add_argument(
@@ -522,46 +557,64 @@ def build_parser() -> argparse.ArgumentParser:
         help="also remove branch i's output on a motor several branches share where "
         "S_im / sum_k S_km < ETA (the paper's motor level)",
     )
-    decoupling.add_argument(
-        "--num-envs", type=positive_int, default=64, help="robots measured (default: 64)"
-    )
+    decoupling.add_argument("--num-envs", type=positive_int, default=64, help="robots measured")
     decoupling.add_argument(
         "--steps", type=positive_int, help="control steps measured (default: one episode)"
     )
-    decoupling.add_argument("--seed", type=int, default=1)
+    decoupling.add_argument("--seed", type=int, default=1, help="seed of the measured rollouts")
     decoupling.add_argument("--json", action="store_true", help="print the record as JSON")
     decoupling.set_defaults(run=decouple_command)
 
     comparison = commands.add_parser(
-        "compare", help="train algorithms x seeds on one env (reusing runs); curves and a table"
+        "compare",
+        formatter_class=DefaultsShown,
+        help="train algorithms x seeds on one env (reusing runs); curves and a table",
     )
     comparison.add_argument("--env", required=True, help="a registered env")
     comparison.add_argument(
-        "--algos", type=name_list(ALGORITHMS), default=list(ALGORITHMS), metavar="A,B,..."
+        "--algos",
+        type=name_list(ALGORITHMS),
+        default=list(ALGORITHMS),
+        metavar="A,B,...",
+        help="algorithms compared",
     )
-    comparison.add_argument("--seeds", type=number_list(int), default=[0, 1, 2], metavar="0,1,2")
+    comparison.add_argument(
+        "--seeds", type=number_list(int), default=[0, 1, 2], metavar="0,1,2", help="seeds of each"
+    )
     comparison.add_argument("--steps", type=positive_int, help="env steps per run")
     comparison.add_argument("--num-envs", type=positive_int, help="robots per training run")
     comparison.add_argument(
-        "--eval-envs", type=positive_int, default=64, help="robots per evaluation (default: 64)"
+        "--eval-envs", type=positive_int, default=64, help="robots per evaluation"
     )
-    comparison.add_argument("--episodes", type=positive_int, default=1)
+    comparison.add_argument(
+        "--episodes", type=positive_int, default=1, help="evaluation episodes of all robots"
+    )
     comparison.add_argument("--out", required=True, help="the runs' directory (reused)")
     add_set_argument(comparison)
     comparison.set_defaults(run=compare_command)
 
     robustness = commands.add_parser(
-        "robustness", help="sweep a broken motor's level over runs of one env (CSV and plot)"
+        "robustness",
+        formatter_class=DefaultsShown,
+        help="sweep a broken motor's level over runs of one env (CSV and plot)",
     )
     robustness.add_argument("runs", nargs="+", help="run directories of one env")
     add_malfunction_arguments(robustness, sweep=True)
-    robustness.add_argument("--num-envs", type=positive_int, default=64)
-    robustness.add_argument("--episodes", type=positive_int, default=1)
-    robustness.add_argument("--seed", type=int, default=1)
+    robustness.add_argument(
+        "--num-envs", type=positive_int, default=64, help="robots per evaluation"
+    )
+    robustness.add_argument(
+        "--episodes", type=positive_int, default=1, help="episodes of all robots per level"
+    )
+    robustness.add_argument("--seed", type=int, default=1, help="episode k resets with SEED + k")
     robustness.add_argument("--out", required=True, help="directory for robustness.csv/.png")
     robustness.set_defaults(run=robustness_command)
 
-    plot = commands.add_parser("plot", help="learning curves of several runs on the same axes")
+    plot = commands.add_parser(
+        "plot",
+        formatter_class=DefaultsShown,
+        help="learning curves of several runs on the same axes",
+    )
     plot.add_argument("runs", nargs="+", help="run directories")
     plot.add_argument("--out", default="learning_curves.png", help="image file to write")
     plot.add_argument("--title", default="", help="figure title")
@@ -569,7 +622,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     from mademos.bench import DEFAULT_ENVS, DEFAULT_SIZES
 
-    bench = commands.add_parser("bench", help="measure raw physics vs env step throughput")
+    bench = commands.add_parser(
+        "bench", formatter_class=DefaultsShown, help="measure raw physics vs env step throughput"
+    )
     bench.add_argument("--envs", nargs="+", default=list(DEFAULT_ENVS), help="registered env names")
     bench.add_argument(
         "--num-envs",

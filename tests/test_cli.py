@@ -3,6 +3,7 @@ what `train`, `config` and `eval` write."""
 
 from __future__ import annotations
 
+import argparse
 import json
 import subprocess
 import sys
@@ -197,3 +198,19 @@ def test_envs_lists_every_registered_env_with_the_sizes_its_env_has(capsys):
     env.close()
     assert main(["envs"]) == 0
     assert "quadruped_arm_terrain    quadruped_arm  terrain      15   50" in capsys.readouterr().out
+
+
+def test_every_option_of_every_command_says_what_it_does():
+    from mademos.cli import build_parser
+
+    parser = build_parser()
+    commands = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    missing = [
+        f"{name} {action.option_strings[0]}"
+        for name, command in commands.choices.items()
+        for action in command._actions
+        if action.option_strings and action.help is None
+    ]
+    assert missing == []
+    help_text = commands.choices["eval"].format_help()
+    assert "(default: 64)" in help_text and "(default: last)" in help_text
