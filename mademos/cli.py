@@ -262,6 +262,14 @@ def robustness_command(args: argparse.Namespace) -> None:
     print(f"written: {Path(args.out) / 'robustness.csv'}, {Path(args.out) / 'robustness.png'}")
 
 
+def export_command(args: argparse.Namespace) -> None:
+    """Writes a run's policy (and its branch policies) as TorchScript into RUN/export/."""
+    from mademos.export import export_run
+
+    for path in export_run(args.run_dir, args.checkpoint):
+        print(path)
+
+
 def decouple_command(args: argparse.Namespace) -> None:
     """Decouples a demos run and prints its independent subsets."""
     from mademos.decoupling import decouple_run
@@ -564,6 +572,17 @@ def build_parser() -> argparse.ArgumentParser:
     decoupling.add_argument("--seed", type=int, default=1, help="seed of the measured rollouts")
     decoupling.add_argument("--json", action="store_true", help="print the record as JSON")
     decoupling.set_defaults(run=decouple_command)
+
+    exporting = commands.add_parser(
+        "export",
+        formatter_class=DefaultsShown,
+        help="a run's policy as TorchScript (RUN/export/policy.pt and one per branch)",
+    )
+    exporting.add_argument("run_dir")
+    exporting.add_argument(
+        "--checkpoint", default="last", help="last, an iteration number, or decoupled"
+    )
+    exporting.set_defaults(run=export_command)
 
     comparison = commands.add_parser(
         "compare",
