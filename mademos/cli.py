@@ -262,6 +262,22 @@ def robustness_command(args: argparse.Namespace) -> None:
     print(f"written: {Path(args.out) / 'robustness.csv'}, {Path(args.out) / 'robustness.png'}")
 
 
+def render_command(args: argparse.Namespace) -> None:
+    """Writes a video of a run's policy on one robot."""
+    from mademos.render import render_run
+
+    frames = render_run(
+        args.run_dir,
+        args.out,
+        args.checkpoint,
+        args.seconds,
+        args.fps,
+        args.seed,
+        **malfunction_overrides(args),
+    )
+    print(f"{args.out}: {frames} frames")
+
+
 def export_command(args: argparse.Namespace) -> None:
     """Writes a run's policy (and its branch policies) as TorchScript into RUN/export/."""
     from mademos.export import export_run
@@ -572,6 +588,22 @@ def build_parser() -> argparse.ArgumentParser:
     decoupling.add_argument("--seed", type=int, default=1, help="seed of the measured rollouts")
     decoupling.add_argument("--json", action="store_true", help="print the record as JSON")
     decoupling.set_defaults(run=decouple_command)
+
+    rendering = commands.add_parser(
+        "render",
+        formatter_class=DefaultsShown,
+        help="a video of a run's policy on one robot (GIF, or mp4 with imageio[ffmpeg])",
+    )
+    rendering.add_argument("run_dir")
+    rendering.add_argument("--out", required=True, help="FILE.gif or FILE.mp4")
+    rendering.add_argument(
+        "--checkpoint", default="last", help="last, an iteration number, or decoupled"
+    )
+    rendering.add_argument("--seconds", type=float, default=10.0, help="length of the video")
+    rendering.add_argument("--fps", type=positive_int, default=25, help="frames per second")
+    rendering.add_argument("--seed", type=int, default=1, help="the first episode's seed")
+    add_malfunction_arguments(rendering)
+    rendering.set_defaults(run=render_command)
 
     exporting = commands.add_parser(
         "export",

@@ -1,0 +1,43 @@
+"""`mademos render`: a headless video of a run's policy (rendering runs in CI, never skips)."""
+
+from __future__ import annotations
+
+import importlib.util
+
+import pytest
+from PIL import Image
+
+from mademos.cli import main
+
+
+def test_a_gif_has_the_frames_of_its_length_and_rate(finished_run, tmp_path, capsys):
+    out = tmp_path / "walk.gif"
+    args = ["render", str(finished_run("demos")), "--out", str(out), "--seconds", "0.4"]
+    assert main([*args, "--fps", "25"]) == 0  # 50 Hz control: every second step, 10 frames
+    assert "10 frames" in capsys.readouterr().out
+    with Image.open(out) as gif:
+        assert gif.n_frames == 10
+        assert gif.size[0] > 100 and gif.size[1] > 100
+        frame = gif.convert("RGB")
+        assert len(set(frame.getdata())) > 10  # a picture, not a blank frame
+
+
+def test_a_broken_motor_can_be_rendered(finished_run, tmp_path):
+    out = tmp_path / "stuck.gif"
+    broken = ["--malfunction", "stuck", "--motor", "FL_calf_joint", "--level", "0.3"]
+    args = ["render", str(finished_run("ppo")), "--out", str(out), "--seconds", "0.1"]
+    assert main([*args, *broken]) == 0 and out.stat().st_size > 0
+
+
+@pytest.mark.skipif(
+    importlib.util.find_spec("imageio") is not None, reason="imageio is installed here"
+)
+def test_mp4_without_its_encoder_says_what_to_install(finished_run, tmp_path, capsys):
+    args = ["render", str(finished_run("ppo")), "--out", str(tmp_path / "a.mp4")]
+    assert main(args) == 2
+    assert "pip install 'imageio[ffmpeg]'" in capsys.readouterr().err
+
+
+def test_an_unknown_video_format_is_one_clear_line(finished_run, tmp_path, capsys):
+    assert main(["render", str(finished_run("ppo")), "--out", str(tmp_path / "a.avi")]) == 2
+    assert "must end in .gif or .mp4" in capsys.readouterr().err
