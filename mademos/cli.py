@@ -99,6 +99,10 @@ def train_command(args: argparse.Namespace) -> None:
             file=sys.stderr,
         )
         raise SystemExit(130)
+    if args.video:
+        from mademos.render import render_run
+
+        render_run(run_dir, run_dir / "plots" / "policy.gif", seconds=args.video, fps=12)
     print(run_dir)
 
 
@@ -518,6 +522,12 @@ def build_parser() -> argparse.ArgumentParser:
     add_run_arguments(train)
     train.add_argument(
         "--run-dir", help="where to write the run (default: runs/ENV-ALGO-sSEED-TIME)"
+    )
+    train.add_argument(
+        "--video",
+        type=float,
+        metavar="SECONDS",
+        help="at the end, render this many seconds of the final policy into plots/policy.gif",
     )
     train.add_argument(
         "--logger",

@@ -41,3 +41,12 @@ def test_mp4_without_its_encoder_says_what_to_install(finished_run, tmp_path, ca
 def test_an_unknown_video_format_is_one_clear_line(finished_run, tmp_path, capsys):
     assert main(["render", str(finished_run("ppo")), "--out", str(tmp_path / "a.avi")]) == 2
     assert "must end in .gif or .mp4" in capsys.readouterr().err
+
+
+def test_train_with_video_ends_with_a_clip_in_the_run(tmp_path):
+    run = tmp_path / "run"
+    args = ["train", "--algo", "ppo", "--env", "quadruped_flat", "--num-envs", "4"]
+    options = ["--steps", "96", "--run-dir", str(run), "--video", "0.5"]
+    assert main([*args, *options, "--set", "runner.progress=false"]) == 0
+    with Image.open(run / "plots" / "policy.gif") as gif:
+        assert gif.n_frames == 7  # 0.5 s at 12 frames per second (every 4th 50 Hz step)
