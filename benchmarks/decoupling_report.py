@@ -19,6 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
+from mademos.training.plots import branch_matrix
+
 
 def read_runs(runs: Path) -> dict[str, list[dict]]:
     """env -> the finished, decoupled and evaluated runs, by seed."""
@@ -109,22 +111,8 @@ def draw_mean(
     b = len(branches)
     figure = Figure(figsize=(0.9 * b + 2.5, 0.8 * b + 1.6), layout="constrained")
     axis = figure.subplots()
-    image = axis.imshow(mean, cmap="viridis", vmin=0.0, vmax=1.0)
-    for i in range(b):
-        for j in range(b):
-            weak = i != j and mean[i, j] < eta
-            axis.text(
-                j,
-                i,
-                f"{mean[i, j]:.2f}\n±{spread[i, j]:.2f}",
-                ha="center",
-                va="center",
-                fontsize=7,
-                color="red" if weak else "white",
-            )
-    axis.set_xticks(range(b), branches, rotation=45, ha="right", fontsize=8)
-    axis.set_yticks(range(b), branches, fontsize=8)
-    axis.set(xlabel="to branch j", ylabel="from branch i", title=title)
+    texts = [[f"{mean[i, j]:.2f}\n±{spread[i, j]:.2f}" for j in range(b)] for i in range(b)]
+    image = branch_matrix(axis, mean, texts, mean, eta, branches, title)
     figure.colorbar(image, ax=axis, shrink=0.8)
     figure.savefig(path, dpi=110)
 

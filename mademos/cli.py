@@ -375,6 +375,14 @@ def add_set_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def add_checkpoint_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--checkpoint",
+        default="last",
+        help="last, an iteration number, or decoupled (after mademos decouple)",
+    )
+
+
 def add_malfunction_arguments(parser: argparse.ArgumentParser, sweep: bool = False) -> None:
     """A broken motor during evaluation: `--malfunction KIND --motor A,B | --branch NAME`
     and `--level X` (or, for a sweep, `--levels X,Y,...`)."""
@@ -550,11 +558,7 @@ def build_parser() -> argparse.ArgumentParser:
         "eval", formatter_class=DefaultsShown, help="evaluate a run's policy for one episode"
     )
     evaluation.add_argument("run_dir")
-    evaluation.add_argument(
-        "--checkpoint",
-        default="last",
-        help="last, an iteration number, or decoupled (after mademos decouple)",
-    )
+    add_checkpoint_argument(evaluation)
     evaluation.add_argument(
         "--num-envs", type=positive_int, default=64, help="robots evaluated together"
     )
@@ -606,9 +610,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     rendering.add_argument("run_dir")
     rendering.add_argument("--out", required=True, help="FILE.gif or FILE.mp4")
-    rendering.add_argument(
-        "--checkpoint", default="last", help="last, an iteration number, or decoupled"
-    )
+    add_checkpoint_argument(rendering)
     rendering.add_argument("--seconds", type=float, default=10.0, help="length of the video")
     rendering.add_argument("--fps", type=positive_int, default=25, help="frames per second")
     rendering.add_argument("--seed", type=int, default=1, help="the first episode's seed")
@@ -621,9 +623,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="a run's policy as TorchScript (RUN/export/policy.pt and one per branch)",
     )
     exporting.add_argument("run_dir")
-    exporting.add_argument(
-        "--checkpoint", default="last", help="last, an iteration number, or decoupled"
-    )
+    add_checkpoint_argument(exporting)
     exporting.set_defaults(run=export_command)
 
     comparison = commands.add_parser(

@@ -102,6 +102,31 @@ def connection_grid(
     figure.savefig(path, dpi=110)
 
 
+def branch_matrix(
+    axis,
+    shown: np.ndarray,
+    texts: Sequence[Sequence[str]],
+    relative: np.ndarray,
+    threshold: float,
+    branches: Sequence[str],
+    title: str,
+    vmax: float = 1.0,
+):
+    """Draws a branch x branch matrix [b, b] (row i = from, column j = to) with a text per
+    cell, red where the connection i -> j (i != j) is under `threshold`; returns the image."""
+    image = axis.imshow(shown, cmap="viridis", vmin=0.0, vmax=vmax)
+    b = len(branches)
+    for i in range(b):
+        for j in range(b):
+            weak = i != j and relative[i, j] < threshold
+            axis.text(j, i, texts[i][j], ha="center", va="center", fontsize=8,
+                      color="red" if weak else "white")  # fmt: skip
+    axis.set_xticks(range(b), branches, rotation=45, ha="right", fontsize=8)
+    axis.set_yticks(range(b), branches, fontsize=8)
+    axis.set(xlabel="to branch j", ylabel="from branch i", title=title)
+    return image
+
+
 def decoupling_heatmap(
     relative: np.ndarray,
     mask: np.ndarray,
@@ -123,23 +148,12 @@ def decoupling_heatmap(
         (before, "before", relative),
         (after, "after", np.where(kept, relative, np.nan)),
     ):
-        image = axis.imshow(shown, cmap="viridis", vmin=0.0, vmax=max(1.0, float(relative.max())))
-        for i in range(b):
-            for j in range(b):
-                text = "x" if not kept[i, j] and axis is after else f"{relative[i, j]:.2f}"
-                weak = relative[i, j] < threshold and i != j
-                axis.text(
-                    j,
-                    i,
-                    text,
-                    ha="center",
-                    va="center",
-                    fontsize=8,
-                    color="red" if weak else "white",
-                )
-        axis.set_xticks(range(b), branches, rotation=45, ha="right", fontsize=8)
-        axis.set_yticks(range(b), branches, fontsize=8)
-        axis.set(xlabel="to branch j", ylabel="from branch i", title=title)
+        texts = [
+            ["x" if axis is after and not kept[i, j] else f"{relative[i, j]:.2f}" for j in range(b)]
+            for i in range(b)
+        ]
+        vmax = max(1.0, float(relative.max()))
+        image = branch_matrix(axis, shown, texts, relative, threshold, branches, title, vmax)
     figure.colorbar(image, ax=[before, after], shrink=0.8, label="C_ij / C_jj")
     figure.suptitle(f"connections below {threshold} (red) are removed")
     figure.savefig(path, dpi=110)
