@@ -13,6 +13,7 @@ import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Protocol
 
 import mujoco
 import numpy as np
@@ -136,24 +137,41 @@ def build_spec(
     return spec
 
 
+class SceneExtra(Protocol):
+    """Something added to the robot's scene (a held object): its bodies first, then, once the
+    standing pose is known, its place in the home keyframe."""
+
+    def add_to_spec(self, spec: mujoco.MjSpec) -> None: ...
+
+    def place(self, spec: mujoco.MjSpec, model: mujoco.MjModel, qpos: np.ndarray) -> np.ndarray:
+        """The home keyframe's qpos [nq] given the standing one (and any spec edits)."""
+        ...
+
+
 def build_model(
     robot: Robot,
     config: BuilderConfig | None = None,
     add_ground: Callable[[mujoco.MjSpec, float], None] = add_plane,
     ground_height: float = 0.0,
+    extra: SceneExtra | None = None,
 ) -> mujoco.MjModel:
     """The compiled model with keyframe 0 `home`: base height, standing angles, matching ctrl.
 
     Args:
         ground_height: height [m] of the ground under the origin, where the robot is placed.
+        extra: more of the scene (a held object), placed in the home keyframe.
     """
     config = config or BuilderConfig()
     spec = build_spec(robot, config, add_ground)
+    if extra is not None:
+        extra.add_to_spec(spec)
     model = _compile(spec, robot)
     height = robot.base_height
     if height is None:
         height = _standing_height(model, robot) + config.drop_height
     qpos = standing_qpos(model, robot, ground_height + height)
+    if extra is not None:
+        qpos = extra.place(spec, model, qpos)
     spec.add_key(name=HOME, qpos=qpos, ctrl=robot.default_pose)
     return _compile(spec, robot)
 
@@ -330,7 +348,8 @@ def _standing_height(model: mujoco.MjModel, robot: Robot) -> float:
     data = mujoco.MjData(model)
     data.qpos[:] = standing_qpos(model, robot, 0.0)
     mujoco.mj_kinematics(model, data)
-    robot_geoms = model.geom_bodyid > 0
+    base = model.body(robot.root).id
+    robot_geoms = (model.geom_bodyid > 0) & (model.body_rootid[model.geom_bodyid] == base)
     centers = model.geom_aabb[:, :3]
     halves = model.geom_aabb[:, 3:]
     lowest = np.inf

@@ -164,6 +164,59 @@ class DomainRandConfig:
     init_joint_noise: float = 0.05
 
 
+OBJECT_SHAPES = ("box", "capsule", "cylinder")
+
+
+@dataclass
+class HeldObjectConfig:
+    """An object the robot carries in its hands (the transfer tasks: a box, a stick, a cup).
+
+    The object is a free rigid body welded to each holding hand; it touches the ground but not
+    the robot. The hands hold it at `held_position` in front of the base, the arms in the
+    posture that inverse kinematics finds for the grasp; the arms start every episode there.
+
+    Attributes:
+        name: the object's body name in the MuJoCo model.
+        shape: `box`, `capsule` or `cylinder` (a cup: its axis is the object's z).
+        size: MuJoCo geom size [m]: half-extents (box), or radius and half-length.
+        axis: a capsule's or cylinder's axis in the object's frame (the object's frame is the
+            base's while held).
+        mass: [kg].
+        held_position: the object's centre in the base frame while held [m].
+        hands: holding link -> the grasp point in the object's frame [m] (where that hand's
+            origin sits).
+        grip_force: the grip gives (the object is dropped) when the mean force the hands
+            apply to the object over a control step passes this [N].
+        spill_tilt: the object's axis tilting this far from vertical [rad] spills it (a cup);
+            None: it cannot spill.
+    """
+
+    name: str = "box"
+    shape: str = "box"
+    size: list[float] = field(default_factory=lambda: [0.1, 0.1, 0.1])
+    axis: list[float] = field(default_factory=lambda: [0.0, 0.0, 1.0])
+    mass: float = 0.5
+    held_position: list[float] = field(default_factory=lambda: [0.25, 0.0, 0.2])
+    hands: dict[str, list[float]] = field(default_factory=dict)
+    grip_force: float = 20.0
+    spill_tilt: float | None = None
+
+    def __post_init__(self):
+        if self.shape not in OBJECT_SHAPES:
+            raise ValueError(f"shape must be one of {', '.join(OBJECT_SHAPES)}, got '{self.shape}'")
+        if len(self.size) != 3 - (self.shape != "box"):
+            raise ValueError(f"a {self.shape} has {3 - (self.shape != 'box')} sizes")
+        if min(self.size) <= 0 or self.mass <= 0 or self.grip_force <= 0:
+            raise ValueError("size, mass and grip_force must be positive")
+        if not self.hands:
+            raise ValueError("hands names at least one holding link")
+        points = [self.held_position, self.axis, *self.hands.values()]
+        if any(len(p) != 3 for p in points):
+            raise ValueError("held_position, axis and each hand's grasp point are 3 numbers")
+        if not any(self.axis):
+            raise ValueError("axis must not be zero")
+
+
 MALFUNCTION_KINDS = ("noise", "stuck")
 LAST_ACTIONS = ("applied", "own", "none")
 
@@ -214,6 +267,7 @@ class EnvConfig:
         terrain: heightfield terrain, or None for a flat plane.
         curriculum: move robots between terrain levels by how far they walk.
         malfunctions: broken motors (robustness tests).
+        held_object: an object carried in the hands (transfer tasks), or None.
         last_action: what the `last_action` observation holds: `applied`, the action the
             robot applied (the sum of every agent's output on the motor, clipped); `own`, the
             branch's own output on its motors (the multi-agent views report it; branches may
@@ -237,6 +291,7 @@ class EnvConfig:
     terrain: TerrainConfig | None = None
     curriculum: bool = True
     malfunctions: list[MalfunctionConfig] = field(default_factory=list)
+    held_object: HeldObjectConfig | None = None
     last_action: str = "applied"
 
     def __post_init__(self):

@@ -8,8 +8,9 @@ rewards and terminations are numpy, vectorized over robots; physics runs in C th
 (`BatchedSim`).
 
 The env is composed of parts, each with its own state: `Kinematics` (reading the base and
-joints), `Commands`, `Randomization`, `Malfunctions`, the terrain `Curriculum`; the env's own
-is the episode bookkeeping (`EpisodeState`). Its `state_dict` is theirs together.
+joints), `Commands`, `Randomization`, `Malfunctions`, the terrain `Curriculum`, and in the
+transfer tasks a `HeldObject`; the env's own is the episode bookkeeping (`EpisodeState`). Its
+`state_dict` is theirs together.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from mademos.envs.commands import Commands
 from mademos.envs.config import EnvConfig, MalfunctionConfig
 from mademos.envs.curriculum import Curriculum
 from mademos.envs.gait import ReferenceGait
+from mademos.envs.held_object import HeldObject, ObjectInHands, ObjectQuantities
 from mademos.envs.kinematics import ALL, Index, Kinematics, projected_gravity
 from mademos.envs.malfunctions import Malfunctions
 from mademos.envs.observations import ObservationLayout, privileged_dim
@@ -122,8 +124,14 @@ class LocomotionEnv:
         self.rng = np.random.default_rng(seed)
         self.terrain = Terrain(config.terrain) if config.terrain is not None else None
         ground = self.terrain.add_to_spec if self.terrain is not None else add_plane
-        self.model = build_model(self.robot, config.sim, ground)
+        held = config.held_object
+        scene = ObjectInHands(held, self.robot) if held is not None else None
+        self.model = build_model(self.robot, config.sim, ground, extra=scene)
         self._setup_model_views()
+        self.posture = scene.posture if scene is not None else {}
+        self.start_pose = self.default_pose.copy()
+        for motor, angle in self.posture.items():
+            self.start_pose[self.robot.motors.index(motor)] = angle
         self.sim = BatchedSim(
             self.model,
             num_envs,
@@ -135,6 +143,11 @@ class LocomotionEnv:
         self.commands = Commands(config.commands, num_envs, self.dt)
         self.randomization = Randomization(config.domain_rand, self.sim, self.dt)
         self.malfunctions = Malfunctions(self.robot.motors, self.sim)
+        self.held_object = (
+            HeldObject(config.held_object, self.model, self.sim, self.dt)
+            if config.held_object is not None
+            else None
+        )
         self.layout = ObservationLayout(
             self.robot.motors,
             self.robot.branches,
@@ -148,11 +161,16 @@ class LocomotionEnv:
             )
         self._own_reported = False
         self.state_dim = privileged_dim(self.layout.global_dim, len(self.robot.feet))
-        self.gait = ReferenceGait(
-            config.gait, self.robot.motors, self.default_pose, self.robot.feet
+        # the arms holding an object are meant to hold their grasp posture, not swing
+        held_gait = dataclasses.replace(
+            config.gait,
+            joints={m: g for m, g in config.gait.joints.items() if m not in self.posture},
         )
+        self.gait = ReferenceGait(held_gait, self.robot.motors, self.start_pose, self.robot.feet)
         try:
-            self.rewards = Rewards(config.rewards, self.lower, self.upper, self.dt)
+            self.rewards = Rewards(
+                config.rewards, self.lower, self.upper, self.dt, self.held_object is not None
+            )
         except ValueError as err:
             raise ConfigError(f"rewards.scales: {err}") from None
         self.reward_names = self.rewards.names
@@ -250,13 +268,16 @@ class LocomotionEnv:
         episode.last_actions[:] = episode.actions
         np.minimum(np.maximum(actions, self.action_low), self.action_high, out=episode.actions)
         targets = self.default_pose + self.config.control.action_scale * episode.actions
+        if self.held_object is not None:
+            self.held_object.before_step()
         diverged = self.sim.step(self.malfunctions.held_targets(targets))
+        held = self._hold_object(diverged)
         if np.count_nonzero(diverged):
             self.reset_robots(np.flatnonzero(diverged))
         episode.episode_step += 1
         self.randomization.push_due(episode.episode_step, self.rng)
         self.commands.resample_due(episode.episode_step, self.rng)
-        quantities = self._quantities()
+        quantities = self._quantities(held)
         reward, terms = self.rewards.compute(quantities)
         fell = self._fallen(quantities)
         terminated = fell & ~diverged
@@ -270,6 +291,15 @@ class LocomotionEnv:
             diverged=diverged,
             episode_length=episode.episode_step.copy(),
         )
+        if held is not None:
+            info.update(
+                object_held=held.held,
+                dropped=~held.held,
+                spilled=held.spilled,
+                object_tilt=held.tilt,
+                object_offset=held.offset,
+                grip_force=held.force,
+            )
         obs = episode.obs
         obs[:] = self._observe(quantities)
         if np.count_nonzero(done):
@@ -319,10 +349,12 @@ class LocomotionEnv:
         spread = 0.0 if self.terrain is None else self.config.terrain.platform / 4
         qpos[:, :2] = origins[:, :2] + self.rng.uniform(-spread, spread, size=(k, 2))
         qpos[:, 2] = origins[:, 2] + self.home_height
-        joints = self.randomization.initial_joints(self.default_pose, k, self.rng)
+        joints = self.randomization.initial_joints(self.start_pose, k, self.rng)
         joints = self.malfunctions.held_targets(joints)  # a stuck motor starts held
         qpos[:, self.kinematics.qpos_ids] = np.clip(joints, self.lower, self.upper)
         self.sim.state[ids, self.sim.slices["qpos"]] = qpos
+        if self.held_object is not None:
+            self.held_object.reset(ids)
         self.episode.actions[ids] = 0.0
         self.episode.last_actions[ids] = 0.0
         self.episode.own_actions[ids] = 0.0
@@ -331,7 +363,15 @@ class LocomotionEnv:
 
     # -- per-step quantities -----------------------------------------------------------------
 
-    def _quantities(self) -> StepQuantities:
+    def _hold_object(self, diverged: np.ndarray) -> ObjectQuantities | None:
+        """The carried object after the physics step (the grip of diverged robots, about to be
+        reset, does not give)."""
+        if self.held_object is None:
+            return None
+        position, rotation, _, _ = self.kinematics.base()
+        return self.held_object.after_step(position, rotation, ignore=diverged)
+
+    def _quantities(self, held: ObjectQuantities | None = None) -> StepQuantities:
         _, rotation, lin_vel, ang_vel = self.kinematics.base()
         q, qd = self.kinematics.joints()
         sensors = self.sim.sensordata
@@ -352,6 +392,7 @@ class LocomotionEnv:
             q_ref=self.gait.joint_targets(phase),
             stance_ref=self.gait.stance(phase),
             phase=phase,
+            held_object=held,
         )
 
     def _fallen(self, s: StepQuantities) -> np.ndarray:
@@ -428,6 +469,8 @@ class LocomotionEnv:
         }
         if self.curriculum is not None:
             parts["curriculum"] = self.curriculum
+        if self.held_object is not None:
+            parts["held_object"] = self.held_object
         return parts
 
     def state_dict(self) -> dict[str, Any]:

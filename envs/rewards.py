@@ -9,6 +9,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from mademos.envs.config import RewardConfig
+from mademos.envs.held_object import ObjectQuantities
+
+OBJECT_TERMS = ("object_held", "object_offset", "object_tilt")  # need a held object
 
 
 @dataclass
@@ -30,6 +33,7 @@ class StepQuantities:
         q_ref: [N, n] reference gait joint positions.
         stance_ref: [N, F] reference gait: foot should be on the ground.
         phase: [N] gait clock phase in [0, 1).
+        held_object: the carried object after the step (envs with a held object), else None.
     """
 
     lin_vel: np.ndarray
@@ -46,6 +50,7 @@ class StepQuantities:
     q_ref: np.ndarray
     stance_ref: np.ndarray
     phase: np.ndarray
+    held_object: ObjectQuantities | None = None
 
 
 def _row_sum(x: np.ndarray) -> np.ndarray:
@@ -60,9 +65,17 @@ class Rewards:
         config: scales and kernel widths.
         lower, upper: [n] joint limits (±inf where unlimited).
         dt: control period [s]; every scale is multiplied by it.
+        held_object: the env carries an object (the `object_*` terms need one).
     """
 
-    def __init__(self, config: RewardConfig, lower: np.ndarray, upper: np.ndarray, dt: float):
+    def __init__(
+        self,
+        config: RewardConfig,
+        lower: np.ndarray,
+        upper: np.ndarray,
+        dt: float,
+        held_object: bool = False,
+    ):
         self.config = config
         unknown = [name for name in config.scales if not hasattr(self, f"_reward_{name}")]
         if unknown:
@@ -70,6 +83,9 @@ class Rewards:
                 n.removeprefix("_reward_") for n in dir(self) if n.startswith("_reward_")
             )
             raise ValueError(f"unknown reward terms {unknown}; known: {known}")
+        needy = [n for n in OBJECT_TERMS if config.scales.get(n, 0) != 0 and not held_object]
+        if needy:
+            raise ValueError(f"terms {needy} need an env with a held_object")
         self.terms = [
             (name, getattr(self, f"_reward_{name}"), scale * dt)
             for name, scale in config.scales.items()
@@ -140,3 +156,12 @@ class Rewards:
         if s.contacts.shape[1] == 0:
             return np.zeros(len(s.q))
         return _row_sum(s.contacts == s.stance_ref) * (1.0 / s.contacts.shape[1])
+
+    def _reward_object_held(self, s: StepQuantities) -> np.ndarray:
+        return s.held_object.held.astype(np.float64)
+
+    def _reward_object_offset(self, s: StepQuantities) -> np.ndarray:
+        return s.held_object.offset**2
+
+    def _reward_object_tilt(self, s: StepQuantities) -> np.ndarray:
+        return s.held_object.tilt**2

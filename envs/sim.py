@@ -3,6 +3,8 @@
 The whole batch lives in one array of MuJoCo physics states [N, nstate]; each control step is
 one rollout call of `substeps` physics steps with the control held. Domain randomization of
 model fields (friction, added mass) uses a few model variants that robots are assigned to.
+Which equality constraints are active (a stuck motor, a hand's grip on an object) is per robot:
+rollout sets it with every control, as MuJoCo's physics state does not carry it.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ import numpy as np
 from mujoco import rollout
 
 FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
+CONTROL = mujoco.mjtState.mjSTATE_CTRL | mujoco.mjtState.mjSTATE_EQ_ACTIVE
 COMPONENTS = sorted(
     (
         c
@@ -45,6 +48,7 @@ class BatchedSim:
         variant: [N] index into `variants` per robot.
         state: [N, nstate] the full physics states (time, qpos, qvel, act, ...).
         sensordata: [N, nsensordata] the sensors after the last step.
+        eq_active: [N, neq] whether each equality constraint is on, per robot.
         substeps: physics steps per control step.
     """
 
@@ -74,7 +78,8 @@ class BatchedSim:
         self._out_state = np.empty((num_envs, substeps, self.nstate))
         self._out_sensors = np.empty((num_envs, substeps, model.nsensordata))
         self._models = [self.variants[0]] * num_envs
-        self._control = np.empty((num_envs, substeps, model.nu))
+        self.eq_active = np.tile(model.eq_active0.astype(np.float64), (num_envs, 1))
+        self._control = np.empty((num_envs, substeps, model.nu + model.neq))
         self._time = self.slices["time"].start
         self._advance = (substeps - 0.5) * model.opt.timestep
 
@@ -116,12 +121,15 @@ class BatchedSim:
         """
         # the clock a robot should reach, less half a step of slack
         expected = self.state[:, self._time] + self._advance
-        self._control[:] = ctrl[:, None, :]
+        nu = self.model.nu
+        self._control[:, :, :nu] = ctrl[:, None, :]
+        self._control[:, :, nu:] = self.eq_active[:, None, :]
         self._runner.rollout(
             self._models,
             self._datas,
             self.state,
             self._control,
+            control_spec=int(CONTROL),
             nstep=self.substeps,
             state=self._out_state,
             sensordata=self._out_sensors,
@@ -140,21 +148,28 @@ class BatchedSim:
         self.state[ids] = self.home_state
         self.sensordata[ids] = 0.0
 
-    def set_equality(self, name: str, active: bool, value: float = 0.0) -> None:
-        """Switches joint equality `name` on (holding its joint at `value`) or off, for all robots.
-
-        Rollout carries only the physics state per robot, so equality switches are model-wide:
-        every variant and every worker's data get them.
-        """
+    def equality(self, name: str) -> int:
+        """The id of equality constraint `name` (KeyError if the model has none)."""
         eq = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_EQUALITY, name)
         if eq < 0:
             raise KeyError(name)
+        return eq
+
+    def set_equality(self, name: str, active: bool, value: float = 0.0) -> None:
+        """Switches joint equality `name` on (holding its joint at `value`) or off, for all robots.
+
+        The value lives in the model, so every variant gets it.
+        """
+        eq = self.equality(name)
         for variant in self.variants:
-            variant.eq_active0[eq] = active
             variant.eq_data[eq, :] = 0.0
             variant.eq_data[eq, 0] = value
-        for data in self._datas:
-            data.eq_active[eq] = active
+        self.eq_active[:, eq] = active
+
+    def set_active(self, eqs: np.ndarray, ids: np.ndarray, active: np.ndarray | bool) -> None:
+        """Switches equalities `eqs` [E] of robots `ids` [K] on or off (`active` [K] or one
+        value for all)."""
+        self.eq_active[np.ix_(ids, eqs)] = np.asarray(active, dtype=np.float64).reshape(-1, 1)
 
     def close(self) -> None:
         """Stops the worker threads."""

@@ -39,9 +39,21 @@ class StepInfo(EveryStepInfo, total=False):
         final_obs: [K, D] their last observation before the reset.
         final_state: [K, S] their last privileged state before the reset.
         terrain_level: [N] curriculum row of each robot (envs with a terrain curriculum).
+        object_held: [N] bool, the carried object is in the hands (envs with a held object).
+        dropped: [N] bool, the grip has given in this episode (not `object_held`).
+        spilled: [N] bool, the object has tilted past its spill limit in this episode.
+        object_tilt: [N] the object's axis from vertical [rad].
+        object_offset: [N] the object's distance from its held position in the base frame [m].
+        grip_force: [N] the mean force the hands applied to the object in this step [N].
     """
 
     done_ids: np.ndarray
     final_obs: np.ndarray
     final_state: np.ndarray
     terrain_level: np.ndarray
+    object_held: np.ndarray
+    dropped: np.ndarray
+    spilled: np.ndarray
+    object_tilt: np.ndarray
+    object_offset: np.ndarray
+    grip_force: np.ndarray

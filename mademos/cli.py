@@ -277,9 +277,27 @@ def render_command(args: argparse.Namespace) -> None:
         args.seconds,
         args.fps,
         args.seed,
+        args.task,
         **malfunction_overrides(args),
     )
     print(f"{args.out}: {frames} frames")
+
+
+def transfer_command(args: argparse.Namespace) -> None:
+    """Evaluates a run's branches on a task, the task's controller driving the holding arms."""
+    from mademos.training.run_dir import RunDir
+    from mademos.transfer import summary_rows, transfer
+
+    result = transfer(
+        args.run_dir, args.task, args.checkpoint, args.episodes, args.num_envs, args.seed
+    )
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return
+    width = max(len(label) for label, _ in summary_rows(result))
+    for label, value in summary_rows(result):
+        print(f"{label:<{width}}  {value}")
+    print(f"written: {RunDir(args.run_dir).transfer_path(args.task, args.checkpoint)}")
 
 
 def export_command(args: argparse.Namespace) -> None:
@@ -614,8 +632,33 @@ def build_parser() -> argparse.ArgumentParser:
     rendering.add_argument("--seconds", type=float, default=10.0, help="length of the video")
     rendering.add_argument("--fps", type=positive_int, default=25, help="frames per second")
     rendering.add_argument("--seed", type=int, default=1, help="the first episode's seed")
+    rendering.add_argument(
+        "--task", help="carry a task's object (humanoid_move_box, ...), as `transfer` does"
+    )
     add_malfunction_arguments(rendering)
     rendering.set_defaults(run=render_command)
+
+    transferring = commands.add_parser(
+        "transfer",
+        formatter_class=DefaultsShown,
+        help="a run's branches walk while a task's controller holds an object (move box, ...)",
+    )
+    transferring.add_argument("run_dir")
+    transferring.add_argument(
+        "--task",
+        required=True,
+        help="a task env: humanoid_move_box, humanoid_move_stick, humanoid_hold_cup (or _flat)",
+    )
+    add_checkpoint_argument(transferring)
+    transferring.add_argument(
+        "--num-envs", type=positive_int, default=64, help="robots evaluated together"
+    )
+    transferring.add_argument(
+        "--episodes", type=positive_int, default=1, help="episodes of all robots"
+    )
+    transferring.add_argument("--seed", type=int, default=1, help="episode k resets with SEED + k")
+    transferring.add_argument("--json", action="store_true", help="print the result as JSON")
+    transferring.set_defaults(run=transfer_command)
 
     exporting = commands.add_parser(
         "export",

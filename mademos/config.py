@@ -103,6 +103,22 @@ def merge(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any
     return merged
 
 
+def difference(data: Mapping[str, Any], base: Mapping[str, Any]) -> dict[str, Any]:
+    """What `data` changes in `base`: the nested entries whose values differ, so that
+    `merge(base, difference(data, base))` has every value of `data`."""
+    changed = {}
+    for key, value in data.items():
+        if key not in base:
+            changed[key] = value
+        elif isinstance(value, Mapping) and isinstance(base[key], Mapping):
+            inner = difference(value, base[key])
+            if inner:
+                changed[key] = inner
+        elif value != base[key]:
+            changed[key] = value
+    return changed
+
+
 def set_dotted(data: Mapping[str, Any], assignments: Mapping[str, Any]) -> dict[str, Any]:
     """Applies {"a.b.c": value} assignments to a nested dict copy."""
     result = dict(data)

@@ -13,8 +13,10 @@ from typing import Any
 
 import numpy as np
 
+from mademos.config import merge
 from mademos.errors import MademosError
 from mademos.run import load_run
+from mademos.transfer import composed_for_task, task_overrides
 
 FORMATS = (".gif", ".mp4")
 
@@ -26,10 +28,12 @@ def render_run(
     seconds: float = 10.0,
     fps: int = 25,
     seed: int = 1,
+    task: str | None = None,
     **env_overrides: Any,
 ) -> int:
     """Renders `seconds` of the policy (a fallen robot starts a new episode) at `fps` frames
-    per second into `out` (.gif or .mp4); returns the number of frames."""
+    per second into `out` (.gif or .mp4); returns the number of frames. With a `task`, the
+    robot carries the task's object, its arms driven by the task's controller (`transfer`)."""
     out = Path(out)
     if out.suffix not in FORMATS:
         raise MademosError(f"render: {out} must end in {' or '.join(FORMATS)}")
@@ -38,7 +42,10 @@ def render_run(
     if out.suffix == ".mp4":
         mp4_writer()  # before any rendering: a missing encoder is known now
     run = load_run(run_dir, checkpoint)
+    if task is not None:
+        env_overrides = merge(env_overrides, task_overrides(task, run))
     env = run.parallel_env(render_mode="rgb_array", **env_overrides)
+    policy = run.policy if task is None else composed_for_task(run, env.batched)
     try:
         dt = env.batched.env.dt
         stride = max(1, round(1.0 / (fps * dt)))
@@ -47,7 +54,7 @@ def render_run(
         for step in range(round(seconds / dt)):
             if not env.agents:  # the episode ended: go on with a new one
                 obs, _ = env.reset()
-            obs, *_ = env.step(run.policy(obs))
+            obs, *_ = env.step(policy(obs))
             if step % stride == 0:
                 frames.append(env.render())
     finally:

@@ -235,26 +235,35 @@ def evaluate(
     seed: int = 1,
     terrain_level: int | None = None,
     episodes: int = 1,
+    make_policy: Callable[[BatchedMultiAgentEnv], Callable[[Observations], Observations]]
+    | None = None,
     **env_overrides: Any,
 ) -> dict[str, float]:
     """Runs the deterministic policy for `episodes` episodes (or `seconds` each) of
     `num_envs` robots, started on the curriculum's starting rows or, with `terrain_level`,
     all on that row; episode k resets with seed `seed + k`. `env_overrides` change the env
     (e.g. `malfunctions=[{"kind": "stuck", "motors": ["FL_calf_joint"], "level": 0.3}]`).
+    `make_policy(env)` gives the policy to run in the env instead of the run's own (a
+    composition with controllers).
 
     Returns the mean forward velocity over the steps robots were up, the target velocity, the
     fraction of robots that reached the end without falling, and the mean return; each of the
     three with `_ci95`, the half-width of its 95% confidence interval over the robots'
-    episodes (normal approximation; the velocity's from each robot-episode's own mean).
+    episodes (normal approximation; the velocity's from each robot-episode's own mean). In an
+    env with a held object, also the fraction of robot-episodes that end (or fall) with the
+    object still held, `object_held_rate`, and, for an object that can spill, `spill_rate`.
     """
     # the multi-agent view the run trained in: it reports what an env with `last_action: own`
     # observes
     env = run.make_env(num_envs, view="agents", **env_overrides)
     robots, first = env.env, env.agents[0]
+    holds = robots.held_object is not None
     try:
+        policy = run.policy if make_policy is None else make_policy(env)
         options = None if terrain_level is None else {"terrain_level": terrain_level}
         steps = robots.max_episode_steps if seconds is None else round(seconds / robots.dt)
         velocity, returns, alive_steps, upright, target = [], [], [], [], []
+        kept_object, unspilled = [], []
         for episode in range(episodes):
             try:
                 obs, _ = env.reset(seed=seed + episode, options=options)
@@ -262,32 +271,47 @@ def evaluate(
                 raise MademosError(f"env '{run.config.env_name}': {err}") from err
             fell = np.zeros(num_envs, dtype=bool)
             moved, earned, alive_for = np.zeros(num_envs), np.zeros(num_envs), np.zeros(num_envs)
+            dropped, spilled = np.zeros(num_envs, dtype=bool), np.zeros(num_envs, dtype=bool)
             target.append(float(robots.commands.values[:, 0].mean()))
             for _ in range(steps):
-                obs, rewards, terminations, _, infos = env.step(run.policy(obs))
+                obs, rewards, terminations, _, infos = env.step(policy(obs))
                 reward, terminated, info = rewards[first], terminations[first], infos[first]
                 alive = ~fell
                 moved += np.where(alive, info["forward_velocity"], 0.0)
                 earned += np.where(alive, reward, 0.0)
                 alive_for += alive
+                if holds:  # while the robot is up: after a fall the env starts its next episode
+                    dropped |= alive & info["dropped"]
+                    spilled |= alive & info["spilled"]
                 fell |= terminated
             velocity.append(moved)
             returns.append(earned)
             alive_steps.append(alive_for)
             upright.append(~fell)
+            kept_object.append(~dropped)
+            unspilled.append(~spilled)
     finally:
         env.close()
     moved, earned = np.concatenate(velocity), np.concatenate(returns)
     alive_for, standing = np.concatenate(alive_steps), np.concatenate(upright)
-    return {
+    result = {
         "forward_velocity": float(moved.sum() / max(alive_for.sum(), 1.0)),
         "forward_velocity_ci95": ci95(moved / np.maximum(alive_for, 1.0)),
         "target_velocity": float(np.mean(target)),
-        "survival_rate": float(standing.mean()),
-        "survival_rate_ci95": ci95(standing.astype(np.float64)),
+        **_rate("survival_rate", standing),
         "episode_return": float(earned.mean()),
         "episode_return_ci95": ci95(earned),
     }
+    if holds:
+        result.update(_rate("object_held_rate", np.concatenate(kept_object)))
+        if robots.config.held_object.spill_tilt is not None:
+            result.update(_rate("spill_rate", ~np.concatenate(unspilled)))
+    return result
+
+
+def _rate(name: str, events: np.ndarray) -> dict[str, float]:
+    """{name: the fraction of `events` [K] that are true, name_ci95: its 95% half-width}."""
+    return {name: float(events.mean()), f"{name}_ci95": ci95(events.astype(np.float64))}
 
 
 def ci95(values: np.ndarray) -> float:

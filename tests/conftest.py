@@ -64,22 +64,22 @@ FLOAT32 = {"runner.precision": "float32"}
 
 @pytest.fixture(scope="session")
 def finished_run(tmp_path_factory):
-    """finished_run(algo) -> the directory of a finished one-iteration run of `algo` (demos,
-    ppo or mappo) on quadruped_flat with 16 robots, trained once per test session. Read only:
-    a test that changes a run copies it first."""
+    """finished_run(algo, env="quadruped_flat") -> the directory of a finished one-iteration
+    run of `algo` (demos, ppo or mappo) on `env` with 16 robots, trained once per test
+    session. Read only: a test that changes a run copies it first."""
     from mademos.training import train_config
     from mademos.training.trainer import Trainer
 
-    runs: dict[str, Path] = {}
+    runs: dict[tuple[str, str], Path] = {}
 
-    def get(algo: str) -> Path:
-        if algo not in runs:
+    def get(algo: str, env: str = "quadruped_flat") -> Path:
+        if (algo, env) not in runs:
             flags = {"runner.num_envs": 16, "runner.total_steps": 384, "runner.progress": False}
-            config = train_config.resolve(algo, "quadruped_flat", flags=flags, assignments=FLOAT32)
-            trainer = Trainer(config, tmp_path_factory.mktemp(algo) / "run")
+            config = train_config.resolve(algo, env, flags=flags, assignments=FLOAT32)
+            trainer = Trainer(config, tmp_path_factory.mktemp(f"{algo}-{env}") / "run")
             trainer.train()
             trainer.close()
-            runs[algo] = trainer.run_dir
-        return runs[algo]
+            runs[algo, env] = trainer.run_dir
+        return runs[algo, env]
 
     return get

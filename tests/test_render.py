@@ -29,6 +29,16 @@ def test_a_broken_motor_can_be_rendered(finished_run, tmp_path):
     assert main([*args, *broken]) == 0 and out.stat().st_size > 0
 
 
+def test_a_task_is_rendered_with_its_object_in_the_hands(finished_run, tmp_path):
+    out = tmp_path / "box.gif"
+    args = ["render", str(finished_run("demos", "humanoid_flat")), "--out", str(out)]
+    assert main([*args, "--seconds", "0.1", "--task", "humanoid_move_box_flat"]) == 0
+    with Image.open(out) as gif:
+        pixels = list(gif.convert("RGB").getdata())
+    blue = sum(b > r + 60 and b > g + 20 for r, g, b in pixels)  # the box's colour
+    assert blue > 200
+
+
 @pytest.mark.skipif(
     importlib.util.find_spec("imageio") is not None, reason="imageio is installed here"
 )

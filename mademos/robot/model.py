@@ -202,6 +202,15 @@ class Robot:
         joint = None if link == self.root else self._parent_joint.get(link)
         return None if joint is None else self.urdf.joint_map[joint].parent
 
+    def motors_above(self, link: str) -> list[str]:
+        """The motors on the way from the root down to `link`, root first."""
+        motors = []
+        while (joint := None if link == self.root else self._parent_joint.get(link)) is not None:
+            if joint in self.joints:
+                motors.append(joint)
+            link = self.urdf.joint_map[joint].parent
+        return motors[::-1]
+
     def tree_lines(self) -> list[str]:
         """The kinematic tree as indented text lines, one link per line."""
         joint_map = self.urdf.joint_map

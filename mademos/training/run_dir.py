@@ -47,6 +47,7 @@ class RunDir:
         config_path, metrics_path: its config.yaml and metrics.csv.
         checkpoints: its checkpoints folder.
         decoupling_path: its decoupling.json.
+        transfers: its folder of transfer results (`mademos transfer`).
     """
 
     def __init__(self, path: str | Path):
@@ -55,6 +56,7 @@ class RunDir:
         self.metrics_path = self.path / METRICS
         self.checkpoints = self.path / CHECKPOINTS
         self.decoupling_path = self.path / "decoupling.json"
+        self.transfers = self.path / "transfer"
 
     def __repr__(self) -> str:
         return f"RunDir({str(self.path)!r})"
@@ -122,6 +124,10 @@ class RunDir:
         return path
 
     # -- plots ---------------------------------------------------------------------------------
+
+    def transfer_path(self, task: str, checkpoint: str) -> Path:
+        """Where the result of transferring checkpoint `checkpoint` to `task` goes."""
+        return self.transfers / f"{task}-{checkpoint}.json"
 
     def plot(self, name: str) -> Path:
         """plots/<name>, its folder made (for writing)."""

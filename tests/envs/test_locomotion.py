@@ -70,9 +70,13 @@ def state_part(env, name: str) -> slice:
 
 
 def test_registered_envs():
-    assert registered() == sorted(
-        f"{robot}_{ground}" for robot in DIMS for ground in ("flat", "terrain")
-    )
+    walking = [f"{robot}_{ground}" for robot in DIMS for ground in ("flat", "terrain")]
+    tasks = [
+        f"humanoid_{task}{ground}"
+        for task in ("move_box", "move_stick", "hold_cup")
+        for ground in ("", "_flat")
+    ]
+    assert registered() == sorted(walking + tasks)
 
 
 @pytest.mark.parametrize("robot", list(DIMS))

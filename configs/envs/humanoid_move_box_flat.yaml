@@ -1,0 +1,3 @@
+# humanoid_move_box on flat ground.
+extends: humanoid_move_box
+terrain: null

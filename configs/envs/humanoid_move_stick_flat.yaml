@@ -1,0 +1,3 @@
+# humanoid_move_stick on flat ground.
+extends: humanoid_move_stick
+terrain: null

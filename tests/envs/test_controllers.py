@@ -1,0 +1,53 @@
+"""Branch controllers: the actions a posture controller gives, and what it refuses."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mademos.envs.controllers import PostureController, grasp_controller
+from mademos.envs.registry import make
+from mademos.errors import ConfigError
+
+
+@pytest.fixture(scope="module")
+def env():
+    env = make("humanoid_hold_cup_flat", num_envs=3, sim={"nthread": 1})
+    yield env
+    env.close()
+
+
+def test_a_posture_controller_commands_its_angles_and_the_standing_pose_elsewhere(env):
+    controller = PostureController(env, ["right_arm"], {"right_elbow": -1.0})
+    out = controller({"right_arm": np.zeros((3, 7))})
+    index = env.robot.motor_indices("right_arm")
+    targets = env.default_pose[index] + env.config.control.action_scale * out["right_arm"]
+    elbow = list(env.robot.branches["right_arm"]).index("right_elbow")
+    assert out["right_arm"].shape == (3, len(index))
+    assert targets[:, elbow] == pytest.approx([-1.0] * 3)
+    others = np.delete(targets, elbow, axis=1)
+    assert others == pytest.approx(np.delete(np.tile(env.default_pose[index], (3, 1)), elbow, 1))
+    single = controller({"right_arm": np.zeros(7)})["right_arm"]
+    assert single.shape == (len(index),) and single == pytest.approx(out["right_arm"][0])
+
+
+def test_the_cup_controller_drives_the_left_arm_only_at_the_grasp_posture(env):
+    controller = grasp_controller(env)
+    assert controller.agents == ("left_arm",) and controller.name == "pi_cup"
+    action = controller({"left_arm": np.zeros(5)})["left_arm"]
+    index = env.robot.motor_indices("left_arm")
+    targets = env.default_pose[index] + env.config.control.action_scale * action
+    assert targets == pytest.approx([env.posture[m] for m in env.robot.branches["left_arm"]])
+
+
+def test_bad_controllers_are_one_clear_error(env):
+    with pytest.raises(ConfigError, match="left_wing"):
+        PostureController(env, ["left_wing"])
+    with pytest.raises(ConfigError, match="no driven branch"):
+        PostureController(env, ["left_arm"], {"right_elbow": 0.0})
+    with pytest.raises(ValueError, match="needs the observations"):
+        PostureController(env, ["left_arm"])({"right_arm": np.zeros(3)})
+    walking = make("humanoid_flat", num_envs=1, sim={"nthread": 1})
+    with pytest.raises(ConfigError, match="holds no object"):
+        grasp_controller(walking)
+    walking.close()
