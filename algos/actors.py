@@ -133,6 +133,7 @@ class BranchActor(Actor):
     ):
         super().__init__(list(obs_index), num_motors, init_std)
         self.branch_motor_lists = [list(branch_motor_index[a]) for a in self.agents]
+        self.obs_lists = [list(obs_index[a]) for a in self.agents]
         self.branches = BranchNetworks(obs_index, obs_dim, hidden, self.output_sizes())
 
     def output_sizes(self) -> list[int]:

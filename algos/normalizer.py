@@ -13,6 +13,10 @@ class RunningNormalizer(nn.Module):
         size: D.
         clip: normalized values are clipped to [-clip, clip].
         eps: added to the variance.
+
+    Attributes:
+        frozen: [D] bool, entries whose statistics stay as they are (the inputs of frozen
+            branch policies); not saved, the trainer sets it.
     """
 
     def __init__(self, size: int, clip: float = 5.0, eps: float = 1e-5):
@@ -22,6 +26,7 @@ class RunningNormalizer(nn.Module):
         self.register_buffer("var", torch.ones(size))
         # [1], not 0-dim: torch.compile drops in-place updates of 0-dim CPU buffers
         self.register_buffer("count", torch.zeros(1, dtype=torch.float64))
+        self.register_buffer("frozen", torch.zeros(size, dtype=torch.bool), persistent=False)
 
     @torch.no_grad()
     def update(self, x: torch.Tensor) -> None:
@@ -34,8 +39,11 @@ class RunningNormalizer(nn.Module):
         total = self.count + batch
         ratio = (batch / total).to(x.dtype)
         delta = mean - self.mean
-        self.mean.addcmul_(delta, ratio)
-        self.var.mul_(1 - ratio).addcmul_(var, ratio).addcmul_(delta, delta * ratio * (1 - ratio))
+        new_mean = self.mean.clone().addcmul_(delta, ratio)
+        new_var = self.var.clone().mul_(1 - ratio).addcmul_(var, ratio)
+        new_var.addcmul_(delta, delta * ratio * (1 - ratio))
+        self.mean.copy_(torch.where(self.frozen, self.mean, new_mean))
+        self.var.copy_(torch.where(self.frozen, self.var, new_var))
         self.count.copy_(total)
 
     def _load_from_state_dict(self, state_dict, prefix, *args, **kwargs):

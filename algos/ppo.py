@@ -192,6 +192,7 @@ class PPO:
         bfloat16: run the networks' matrix products in bfloat16 (parameters, losses and the
             optimizer stay float32).
         compiled: compute the losses (and their backward) with torch.compile.
+        after_step: called after every optimizer step (frozen branches are written back).
     """
 
     def __init__(
@@ -202,8 +203,10 @@ class PPO:
         agent_motors: torch.Tensor | None = None,
         bfloat16: bool = False,
         compiled: bool = False,
+        after_step: Callable[[], None] | None = None,
     ):
         self.actor_critic, self.config, self.bfloat16 = actor_critic, config, bfloat16
+        self.after_step = after_step
         self.agent_motors = agent_motors
         self.extra_loss = extra_loss if extra_loss and extra_loss.weight(config) > 0 else None
         self.device = next(actor_critic.parameters()).device
@@ -287,6 +290,8 @@ class PPO:
             self.total_loss(terms).backward()
             nn.utils.clip_grad_norm_(self.actor_critic.parameters(), c.max_grad_norm)
             self.optimizer.step()
+            if self.after_step is not None:
+                self.after_step()
             for name, value in terms.items():
                 sums[name] = sums.get(name, 0.0) + float(value.detach())
             count += 1

@@ -463,10 +463,19 @@ def run_flags(args: argparse.Namespace) -> dict:
         "runner.total_steps": args.steps,
         "runner.seed": args.seed,
         "runner.logger": getattr(args, "logger", None),
+        "init.from_run": _absolute(getattr(args, "init_from", None)),
+        "init.checkpoint": getattr(args, "init_checkpoint", None),
+        "init.freeze": getattr(args, "freeze", None),
+        "init.reinit": getattr(args, "reinit", None),
     }
     if args.urdf is not None:
         flags["env.robot"] = str(Path(args.urdf).resolve())
     return flags
+
+
+def _absolute(path: str | None) -> str | None:
+    """A path that still names the same file when a run is resumed from elsewhere."""
+    return None if path is None else str(Path(path).resolve())
 
 
 def envs_command(args: argparse.Namespace) -> None:
@@ -562,6 +571,28 @@ def build_parser() -> argparse.ArgumentParser:
         "an account)",
     )
     train.add_argument("--resume", metavar="RUN_DIR", help="continue a stopped run")
+    train.add_argument(
+        "--init-from",
+        metavar="RUN_DIR",
+        help="start from this run's policy (same algorithm and robot), e.g. on a task env",
+    )
+    train.add_argument(
+        "--init-checkpoint",
+        metavar="NAME",
+        help="the --init-from run's checkpoint: last, decoupled or an iteration (default: last)",
+    )
+    train.add_argument(
+        "--freeze",
+        type=name_list(None),
+        metavar="BRANCH[,BRANCH...]",
+        help="branches of the --init-from policy that do not change",
+    )
+    train.add_argument(
+        "--reinit",
+        type=name_list(None),
+        metavar="BRANCH[,BRANCH...]",
+        help="branches of the --init-from policy that start afresh",
+    )
     train.set_defaults(run=train_command)
 
     config = commands.add_parser(
@@ -762,12 +793,16 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def name_list(choices) -> Any:
+    """An argparse type: names separated by commas, each one of `choices` (None: any)."""
+
     def parse(text: str) -> list[str]:
         names = [part.strip() for part in text.split(",") if part.strip()]
-        unknown = [n for n in names if n not in choices]
-        if unknown or not names:
+        if not names:
+            raise argparse.ArgumentTypeError("empty list")
+        unknown = [n for n in names if choices is not None and n not in choices]
+        if unknown:
             raise argparse.ArgumentTypeError(
-                f"unknown {', '.join(unknown) or 'empty list'}; choose from {', '.join(choices)}"
+                f"unknown {', '.join(unknown)}; choose from {', '.join(choices)}"
             )
         return names
 

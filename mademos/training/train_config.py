@@ -124,6 +124,32 @@ def git_commit() -> str | None:
 
 
 @dataclass
+class InitConfig:
+    """Starting from another run's policy (the paper's "starting point for new tasks").
+
+    Attributes:
+        from_run: the run directory whose policy (networks and normalizers) this run starts
+            from; None: from scratch. The runs' algorithm, robot and observations must match.
+        checkpoint: its checkpoint: `last`, `decoupled` or an iteration.
+        freeze: branches whose policies do not change (their networks, their motors' std,
+            their DEMOS mask rows and the statistics of the observations they read).
+        reinit: branches whose policies start afresh.
+    """
+
+    from_run: str | None = None
+    checkpoint: str = "last"
+    freeze: list[str] = field(default_factory=list)
+    reinit: list[str] = field(default_factory=list)
+
+    def __post_init__(self):
+        if (self.freeze or self.reinit) and self.from_run is None:
+            raise ValueError("init.freeze and init.reinit need init.from_run")
+        both = sorted(set(self.freeze) & set(self.reinit))
+        if both:
+            raise ValueError(f"a branch cannot be both frozen and reinitialized: {both}")
+
+
+@dataclass
 class TrainConfig:
     """Everything a run needs; saved as config.yaml in the run directory.
 
@@ -140,6 +166,7 @@ class TrainConfig:
         decouple_at: demos only: at this many env steps, cut the connections weaker than
             `connection_threshold` over that iteration's rollout and train on with the mask
             fixed (Algorithm 1's removal during training); 0: never.
+        init: start from another run's policy, with branches frozen or afresh.
         record: what trained the run.
     """
 
@@ -152,6 +179,7 @@ class TrainConfig:
     critic_hidden: list[int] = field(default_factory=lambda: [512, 256, 128])
     connection_threshold: float = 0.04
     decouple_at: int = 0
+    init: InitConfig = field(default_factory=InitConfig)
     record: RunRecord = field(default_factory=RunRecord)
 
     def __post_init__(self):

@@ -18,6 +18,7 @@ from tqdm import tqdm
 from mademos.algos.acceleration import use_bfloat16
 from mademos.algos.decoupling import decouple
 from mademos.algos.demos import relative_strength
+from mademos.algos.freezing import FrozenBranches
 from mademos.algos.ppo import PPO
 from mademos.algos.registry import algorithm
 from mademos.algos.storage import RolloutStorage
@@ -28,6 +29,7 @@ from mademos.envs.multiagent import BatchedMultiAgentEnv
 from mademos.errors import ConfigError
 from mademos.training import checkpoint
 from mademos.training.collector import RolloutCollector
+from mademos.training.init_from import start_from
 from mademos.training.loggers import CsvLogger, WandbLogger
 from mademos.training.plots import connection_grid, learning_curve, read_metrics
 from mademos.training.policies import make_actor_critic
@@ -97,6 +99,10 @@ class Trainer:
         self.algorithm = algorithm(config.algo)
         self.env = make_env(config)
         self.actor_critic = make_actor_critic(config, self.env).to(self.device)
+        self.frozen: FrozenBranches | None = None
+        if config.init.from_run is not None and not resume:
+            start_from(self.actor_critic, config)
+            self._freeze()
         steps = config.ppo.steps_per_env
         self.batch_steps = steps * r.num_envs
         self.iterations = -(-r.total_steps // self.batch_steps)
@@ -109,6 +115,7 @@ class Trainer:
             self._agent_motors() if self.algorithm.uses_per_agent_ratio(config.ppo.ratio) else None,
             self.bfloat16,
             compiled,
+            after_step=self._keep_frozen,
         )
         self.generator = torch.Generator().manual_seed(r.seed)
         self.storage = RolloutStorage(
@@ -137,6 +144,7 @@ class Trainer:
         if resume:
             last = self.files.checkpoint("last")
             self._restore(checkpoint.load(last), last)
+            self._freeze()
         else:
             self.files.create()
             self.collector.reset(r.seed)
@@ -243,6 +251,17 @@ class Trainer:
             mask=actor.mask,
         )
         actor.mask.copy_(result.mask)
+        self._keep_frozen()
+
+    def _freeze(self) -> None:
+        """Freezes the branches of `init.freeze` as they are now."""
+        if self.config.init.freeze:
+            self.frozen = FrozenBranches(self.actor_critic, self.config.init.freeze)
+
+    def _keep_frozen(self) -> None:
+        """Writes the frozen branches' policies back (after each optimizer step)."""
+        if self.frozen is not None:
+            self.frozen.restore()
 
     @property
     def env_steps(self) -> int:
