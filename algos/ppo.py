@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Protocol
 
 import torch
 from torch import nn
@@ -180,6 +181,15 @@ class ActorCritic(nn.Module):
         self.state_normalizer.update(state)
 
 
+class ProcessSync(Protocol):
+    """How data-parallel trainers agree (`training.distributed.Group`): the same gradients and
+    the same KL on every process."""
+
+    def average_gradients(self, parameters) -> None: ...
+
+    def mean(self, value: torch.Tensor) -> torch.Tensor: ...
+
+
 class PPO:
     """The update: clipped surrogate + value loss - entropy bonus (+ the algorithm's extra
     term: lambda J_de for DEMOS).
@@ -193,6 +203,7 @@ class PPO:
             optimizer stay float32).
         compiled: compute the losses (and their backward) with torch.compile.
         after_step: called after every optimizer step (frozen branches are written back).
+        sync: with several trainer processes, averages their gradients and KLs; None: one.
     """
 
     def __init__(
@@ -204,9 +215,10 @@ class PPO:
         bfloat16: bool = False,
         compiled: bool = False,
         after_step: Callable[[], None] | None = None,
+        sync: ProcessSync | None = None,
     ):
         self.actor_critic, self.config, self.bfloat16 = actor_critic, config, bfloat16
-        self.after_step = after_step
+        self.after_step, self.sync = after_step, sync
         self.agent_motors = agent_motors
         self.extra_loss = extra_loss if extra_loss and extra_loss.weight(config) > 0 else None
         self.device = next(actor_critic.parameters()).device
@@ -281,13 +293,16 @@ class PPO:
         for batch in storage.minibatches(c.minibatches, c.epochs, generator):
             terms = self.minibatch_losses(batch)
             if c.desired_kl > 0:
+                kl = terms["kl"] if self.sync is None else self.sync.mean(terms["kl"])
                 self.learning_rate = adapt_learning_rate(
-                    self.learning_rate, float(terms["kl"]), c.desired_kl
+                    self.learning_rate, float(kl), c.desired_kl
                 )
                 for group in self.optimizer.param_groups:
                     group["lr"] = self.learning_rate
             self.optimizer.zero_grad(set_to_none=True)
             self.total_loss(terms).backward()
+            if self.sync is not None:
+                self.sync.average_gradients(self.actor_critic.parameters())
             nn.utils.clip_grad_norm_(self.actor_critic.parameters(), c.max_grad_norm)
             self.optimizer.step()
             if self.after_step is not None:

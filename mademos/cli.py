@@ -50,8 +50,9 @@ def branches_command(args: argparse.Namespace) -> None:
 def train_command(args: argparse.Namespace) -> None:
     """Trains demos, ppo or mappo; writes a run directory."""
     from mademos.config import parse_assignment
+    from mademos.training.distributed import Group
     from mademos.training.run_dir import RunDir
-    from mademos.training.trainer import Trainer
+    from mademos.training.trainer import Trainer, pick_device
 
     assignments = dict(parse_assignment(text) for text in args.set)
     flags = run_flags(args)
@@ -69,7 +70,26 @@ def train_command(args: argparse.Namespace) -> None:
                 f"run directory {run_dir} is not empty; use --resume {run_dir} to continue it"
             )
         resume = False
-    trainer = Trainer(config, run_dir, resume=resume)
+    # under torchrun every process trains into rank 0's run directory
+    group = Group.from_environment(pick_device(config.runner.device).type)
+    run_dir = group.broadcast_object(run_dir)
+    try:
+        trainer = Trainer(config, run_dir, resume=resume, group=group)
+        _train(args, trainer, run_dir, quiet=not group.is_main)
+    finally:
+        group.close()
+
+
+def _train(args: argparse.Namespace, trainer, run_dir: Path, quiet: bool) -> None:
+    """Runs a built trainer to its end or a stop request, telling the user how it went (rank 0
+    of several processes alone speaks)."""
+    config = trainer.config
+    if quiet:
+        try:
+            trainer.train()
+        finally:
+            trainer.close()
+        return
     if args.urdf is not None and not args.resume:
         print(
             f"mademos: {args.urdf} has no reference gait: its style reward is gait_pose, holding "
@@ -79,7 +99,8 @@ def train_command(args: argparse.Namespace) -> None:
     try:
         print(
             f"mademos: training {config.algo} on {config.env_name} with "
-            f"{config.runner.num_envs} robots for {config.runner.total_steps:,} steps -> {run_dir}",
+            f"{config.runner.num_envs} robots{processes(trainer)} for "
+            f"{config.runner.total_steps:,} steps -> {run_dir}",
             file=sys.stderr,
         )
         trainer.train()
@@ -104,6 +125,12 @@ def train_command(args: argparse.Namespace) -> None:
 
         render_run(run_dir, run_dir / "plots" / "policy.gif", seconds=args.video, fps=12)
     print(run_dir)
+
+
+def processes(trainer) -> str:
+    """' in each of K processes' for a data-parallel run, else nothing."""
+    world = trainer.group.world_size
+    return f" in each of {world} processes" if world > 1 else ""
 
 
 def _new_config(args: argparse.Namespace, flags: dict, assignments: dict):

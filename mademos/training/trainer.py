@@ -29,6 +29,7 @@ from mademos.envs.multiagent import BatchedMultiAgentEnv
 from mademos.errors import ConfigError
 from mademos.training import checkpoint
 from mademos.training.collector import RolloutCollector
+from mademos.training.distributed import Group
 from mademos.training.init_from import start_from
 from mademos.training.loggers import CsvLogger, WandbLogger
 from mademos.training.plots import connection_grid, learning_curve, read_metrics
@@ -85,26 +86,45 @@ class Trainer:
         config: the resolved training config.
         run_dir: the run directory (created; for a resume, the existing one).
         resume: continue from run_dir/checkpoints/last.pt.
+        group: the trainer processes of a data-parallel run (`torchrun`); default: the ones
+            torchrun started, or this process alone. Every rank gets the same config and run
+            directory; rank r seeds its robots and noise with seed + r, and only rank 0
+            writes. Iterations count the steps of all ranks' robots.
     """
 
-    def __init__(self, config: TrainConfig, run_dir: Path, resume: bool = False):
+    def __init__(
+        self,
+        config: TrainConfig,
+        run_dir: Path,
+        resume: bool = False,
+        group: Group | None = None,
+    ):
         if not resume:
             config = dataclasses.replace(config, record=RunRecord.now())
+        self.device = pick_device(config.runner.device)
+        self.group = group or Group.from_environment(self.device.type)
         self.config, self.run_dir, self.files = config, Path(run_dir), RunDir(run_dir)
         r = config.runner
-        if r.torch_threads:
-            torch.set_num_threads(r.torch_threads)
+        # several processes on a machine each take their share of its cores (not recorded:
+        # the run resumes on any machine)
+        share = self.group.threads() if self.group.parallel else 0
+        if r.torch_threads or share:
+            torch.set_num_threads(r.torch_threads or share)
         torch.manual_seed(r.seed)
-        self.device = pick_device(r.device)
+        self.seed = r.seed + self.group.rank
         self.algorithm = algorithm(config.algo)
-        self.env = make_env(config)
+        sim_share = {"sim": {"nthread": min(config.env.sim.nthread, share)}} if share else {}
+        self.env = make_env(config, **sim_share)
         self.actor_critic = make_actor_critic(config, self.env).to(self.device)
         self.frozen: FrozenBranches | None = None
         if config.init.from_run is not None and not resume:
             start_from(self.actor_critic, config)
             self._freeze()
+        self.group.broadcast_module(self.actor_critic)
+        if self.group.rank:  # every other rank its own action noise (rank 0 goes on as one process)
+            torch.manual_seed(self.seed)
         steps = config.ppo.steps_per_env
-        self.batch_steps = steps * r.num_envs
+        self.batch_steps = steps * r.num_envs * self.group.world_size
         self.iterations = -(-r.total_steps // self.batch_steps)
         self.bfloat16 = use_bfloat16(r.precision, self.device)
         compiled = r.compile and self.iterations >= COMPILE_MIN_ITERATIONS
@@ -116,8 +136,9 @@ class Trainer:
             self.bfloat16,
             compiled,
             after_step=self._keep_frozen,
+            sync=self.group if self.group.parallel else None,
         )
-        self.generator = torch.Generator().manual_seed(r.seed)
+        self.generator = torch.Generator().manual_seed(self.seed)
         self.storage = RolloutStorage(
             steps,
             r.num_envs,
@@ -146,13 +167,14 @@ class Trainer:
             self._restore(checkpoint.load(last), last)
             self._freeze()
         else:
-            self.files.create()
-            self.collector.reset(r.seed)
-        # on resume too: a --set given then changes what the run is
-        self.files.write_config(to_dict(self.config))
+            if self.group.is_main:
+                self.files.create()
+            self.collector.reset(self.seed)
+        if self.group.is_main:  # on resume too: a --set given then changes what the run is
+            self.files.write_config(to_dict(self.config))
         self.wandb = (
             WandbLogger(self.run_dir, self.run_dir.name, to_dict(config), self.wandb_id)
-            if r.logger == "wandb"
+            if r.logger == "wandb" and self.group.is_main
             else None
         )
         if self.wandb is not None:
@@ -175,37 +197,40 @@ class Trainer:
             unit="step",
             unit_scale=True,
             dynamic_ncols=True,
-            disable=not self.config.runner.progress,
+            disable=not (self.config.runner.progress and self.group.is_main),
         )
         if self.collector.act.compiled:
             bar.set_postfix_str("compiling the networks (once, about 15 s)")
         try:
             with StopRequest() as stop:
-                while self.iteration < self.iterations and not stop.requested:
+                while self.iteration < self.iterations and not self.group.any(stop.requested):
                     row = self.run_iteration()
                     bar.update(self.batch_steps)
                     bar.set_postfix(
                         reward=f"{row['reward']:.3f}", steps_per_s=f"{row['steps_per_s']:,.0f}"
                     )
+                    stopping = self.group.any(stop.requested)
                     if (
-                        stop.requested
+                        stopping
                         or self.iteration % self.config.runner.save_interval == 0
                         or self.iteration == self.iterations
                     ):
                         self.save()
-                self.stopped = stop.requested
+                self.stopped = self.group.any(stop.requested)
         finally:
             bar.close()
             if self.wandb is not None:
                 self.wandb.close()
-        if not self.stopped:
+        if not self.stopped and self.group.is_main:
             self.make_plots()
         return self.run_dir
 
     def run_iteration(self) -> dict[str, float]:
         """One collect + update; logs and returns the metrics row."""
         start = time.perf_counter()
+        normalizers = self._normalizer_states()
         sums = self.collector.collect()
+        self._fold_normalizers(normalizers)
         collect_time = time.perf_counter() - start
         losses = self.ppo.update(self.storage, self.generator)
         update_time = time.perf_counter() - start - collect_time
@@ -222,7 +247,12 @@ class Trainer:
             **self.collector.connections(),
         }
         # everything an iteration costs but writing the row out
-        row["steps_per_s"] = self.batch_steps / (time.perf_counter() - start)
+        row["steps_per_s"] = (
+            self.batch_steps / self.group.world_size / (time.perf_counter() - start)
+        )
+        row = self.group.reduce_row(row)
+        if not self.group.is_main:
+            return row
         self.metrics.log(row)
         if self.wandb is not None:
             self.wandb.log(row, step=int(row["env_steps"]))
@@ -251,7 +281,25 @@ class Trainer:
             mask=actor.mask,
         )
         actor.mask.copy_(result.mask)
+        self.group.broadcast_module(actor)  # every rank rank 0's mask (their rollouts differ)
         self._keep_frozen()
+
+    def _normalizer_states(self) -> dict[str, dict[str, torch.Tensor]] | None:
+        """The normalizers' statistics before a rollout (with several processes)."""
+        if not self.group.parallel:
+            return None
+        actor_critic = self.actor_critic
+        return {
+            "obs": {k: v.clone() for k, v in actor_critic.obs_normalizer.state_dict().items()},
+            "state": {k: v.clone() for k, v in actor_critic.state_normalizer.state_dict().items()},
+        }
+
+    def _fold_normalizers(self, before: dict[str, dict[str, torch.Tensor]] | None) -> None:
+        """Folds every rank's rollout into every rank's normalizers."""
+        if before is None:
+            return
+        self.group.fold_normalizer(self.actor_critic.obs_normalizer, before["obs"])
+        self.group.fold_normalizer(self.actor_critic.state_normalizer, before["state"])
 
     def _freeze(self) -> None:
         """Freezes the branches of `init.freeze` as they are now."""
@@ -269,8 +317,14 @@ class Trainer:
 
     # -- checkpoints ---------------------------------------------------------------------------
 
-    def save(self) -> Path:
-        """Writes checkpoints/iter_XXXXXX.pt and last.pt atomically; keeps the last few."""
+    def save(self) -> Path | None:
+        """Writes checkpoints/iter_XXXXXX.pt and last.pt atomically; keeps the last few.
+
+        With several processes, rank 0 writes every rank's robots, collector and random
+        state (`ranks`) into its checkpoint; the others write nothing (and return None)."""
+        ranks = self.group.gather(self._rank_state())
+        if not self.group.is_main:
+            return None
         payload = {
             "iteration": self.iteration,
             "env_steps": self.env_steps,
@@ -278,28 +332,44 @@ class Trainer:
             "policy": self.actor_critic.state_dict(),
             "optimizer": self.ppo.optimizer.state_dict(),
             "learning_rate": self.ppo.learning_rate,
-            "env": self.env.env.state_dict(),
-            "collector": self.collector.state_dict(),
-            "torch_rng": torch.get_rng_state(),
-            "generator": self.generator.get_state(),
+            **ranks[0],
             "wandb_id": self.wandb_id,
         }
+        if self.group.parallel:
+            payload["ranks"] = ranks
         return self.files.save_checkpoint(
             payload, self.iteration, self.config.runner.keep_checkpoints
         )
 
+    def _rank_state(self) -> dict[str, Any]:
+        """What differs between ranks: their robots, collectors and random generators."""
+        return {
+            "env": self.env.env.state_dict(),
+            "collector": self.collector.state_dict(),
+            "torch_rng": torch.get_rng_state(),
+            "generator": self.generator.get_state(),
+        }
+
     def _restore(self, payload: dict[str, Any], path: Path) -> None:
+        saved = payload.get("ranks", [payload])
+        if len(saved) != self.group.world_size:
+            raise ConfigError(
+                f"{path}: the run was trained with {len(saved)} processes; resume it with "
+                f"{len(saved)} (torchrun --nproc_per_node), not {self.group.world_size}"
+            )
+        own = saved[self.group.rank]
         with checkpoint.reading(path):
             self.actor_critic.load_state_dict(payload["policy"])
             self.ppo.optimizer.load_state_dict(payload["optimizer"])
             self.ppo.learning_rate = payload["learning_rate"]
-            self.env.env.load_state_dict(payload["env"])
-            self.collector.load_state_dict(collector_state(payload))
-            torch.set_rng_state(payload["torch_rng"])
-            self.generator.set_state(payload["generator"])
+            self.env.env.load_state_dict(own["env"])
+            self.collector.load_state_dict(collector_state(own))
+            torch.set_rng_state(own["torch_rng"])
+            self.generator.set_state(own["generator"])
         self.iteration = int(payload["iteration"])
         self.wandb_id = payload.get("wandb_id")
-        self.metrics.truncate_after(self.iteration)
+        if self.group.is_main:
+            self.metrics.truncate_after(self.iteration)
 
     # -- plots ---------------------------------------------------------------------------------
 
