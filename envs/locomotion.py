@@ -1,9 +1,11 @@
 """`LocomotionEnv`: N robots walking on a plane or terrain, with Gymnasium vector-env semantics.
 
 `reset(seed)` -> (obs [N, D], info); `step(actions [N, n])` -> (obs, reward [N],
-terminated [N], truncated [N], info: `StepInfo`). A robot whose episode ends is reset in the
-same step; its last observation and privileged state are in `info["final_obs"]` /
-`info["final_state"]` (rows of finished robots), so timeouts can be bootstrapped. Observations,
+terminated [N], truncated [N], info: `StepInfo`). It is a `gymnasium.vector.VectorEnv` in
+same-step autoreset mode: a robot whose episode ends is reset in the same step, its last
+observation in `info["final_obs"]` (an object array [N], Gymnasium's convention, with the mask
+`info["_final_obs"]`) and its last privileged state in `info["final_state"]` (rows of the
+finished robots `info["done_ids"]`), so timeouts can be bootstrapped. Observations,
 rewards and terminations are numpy, vectorized over robots; physics runs in C threads
 (`BatchedSim`).
 
@@ -32,6 +34,7 @@ from mademos.envs.kinematics import ALL, Index, Kinematics, projected_gravity
 from mademos.envs.malfunctions import Malfunctions
 from mademos.envs.observations import ObservationLayout, privileged_dim
 from mademos.envs.randomization import Randomization
+from mademos.envs.rendering import RobotCamera
 from mademos.envs.rewards import Rewards, StepQuantities
 from mademos.envs.sim import BatchedSim
 from mademos.envs.step_info import StepInfo
@@ -39,7 +42,7 @@ from mademos.envs.terrain import Terrain
 from mademos.errors import ConfigError
 from mademos.robot import Robot
 
-ADDED_LATER = ("own_actions",)  # EpisodeState fields older saved states lack (zeros then)
+ADDED_LATER = ("own_actions", "restart")  # EpisodeState fields older saved states lack (zeros then)
 
 
 @dataclasses.dataclass
@@ -53,6 +56,8 @@ class EpisodeState:
         own_actions: [N, n] each motor's branch's own output in the last step, as the
             multi-agent view reported it (`last_action: own`).
         episode_step: [N] control steps since each robot's reset.
+        restart: [N] bool, in next-step autoreset mode: the episode ended in the last step,
+            so the next one resets the robot.
         origins: [N, 3] where each robot started its episode.
         obs: [N, D] the last observations.
     """
@@ -61,6 +66,7 @@ class EpisodeState:
     last_actions: np.ndarray
     own_actions: np.ndarray
     episode_step: np.ndarray
+    restart: np.ndarray
     origins: np.ndarray
     obs: np.ndarray
 
@@ -71,6 +77,7 @@ class EpisodeState:
             last_actions=np.zeros((num_envs, num_motors)),
             own_actions=np.zeros((num_envs, num_motors)),
             episode_step=np.zeros(num_envs, dtype=np.int64),
+            restart=np.zeros(num_envs, dtype=bool),
             origins=np.zeros((num_envs, 3)),
             obs=np.zeros((num_envs, obs_dim), dtype=np.float32),
         )
@@ -81,12 +88,12 @@ class EpisodeState:
     def load_state_dict(self, state: dict[str, np.ndarray]) -> None:
         for f in dataclasses.fields(self):
             if f.name in ADDED_LATER and f.name not in state:
-                getattr(self, f.name)[:] = 0.0  # a state saved before the field existed
+                getattr(self, f.name)[:] = 0  # a state saved before the field existed
                 continue
             getattr(self, f.name)[:] = state[f.name]
 
 
-class LocomotionEnv:
+class LocomotionEnv(gym.vector.VectorEnv):
     """A batch of robots following a velocity target.
 
     Attributes:
@@ -101,16 +108,39 @@ class LocomotionEnv:
             per motor: the joint range around the standing pose, in action units.
         observation_space, action_space: the batched spaces.
         reward_names: names of the computed reward terms (keys of info["reward_terms"]).
+        render_mode: None or `rgb_array` (`render()` gives one frame per robot).
+        autoreset_mode: Gymnasium's `SAME_STEP` (the default: a finished robot is reset in
+            the step that ends its episode, its last observation in `final_obs`) or
+            `NEXT_STEP` (the step returns the last observation and the next one resets it,
+            ignoring its action; what Gymnasium's observation wrappers need).
     """
 
-    metadata: ClassVar[dict] = {"autoreset_mode": gym.vector.AutoresetMode.SAME_STEP}
+    metadata: ClassVar[dict] = {
+        "autoreset_mode": gym.vector.AutoresetMode.SAME_STEP,
+        "render_modes": ["rgb_array"],
+    }
 
     def __init__(
-        self, config: EnvConfig, num_envs: int, seed: int | None = None, name: str = "terrain"
+        self,
+        config: EnvConfig,
+        num_envs: int,
+        seed: int | None = None,
+        name: str = "terrain",
+        render_mode: str | None = None,
+        autoreset_mode: gym.vector.AutoresetMode | str = gym.vector.AutoresetMode.SAME_STEP,
     ):
         if num_envs < 1:
             raise ConfigError(f"num_envs must be at least 1, got {num_envs}")
+        if render_mode not in (None, "rgb_array"):
+            raise ConfigError(f"render_mode must be None or 'rgb_array', got '{render_mode}'")
         self.config, self.num_envs, self.name = config, num_envs, name
+        self.render_mode = render_mode
+        modes = (gym.vector.AutoresetMode.SAME_STEP, gym.vector.AutoresetMode.NEXT_STEP)
+        mode = gym.vector.AutoresetMode(autoreset_mode)
+        if mode not in modes:
+            raise ConfigError(f"autoreset_mode must be SAME_STEP or NEXT_STEP, got {mode}")
+        self.metadata = {**self.metadata, "autoreset_mode": mode}
+        self._next_step = mode == gym.vector.AutoresetMode.NEXT_STEP
         self.robot = Robot.resolve(
             config.robot,
             branches=config.branches,
@@ -184,6 +214,7 @@ class LocomotionEnv:
         for malfunction in config.malfunctions:
             self._break(malfunction)
         self._no_levels = np.zeros(num_envs)  # terrain level in the state without a curriculum
+        self._camera = RobotCamera(self.model)
 
     # -- set-up ------------------------------------------------------------------------------
 
@@ -282,6 +313,10 @@ class LocomotionEnv:
         fell = self._fallen(quantities)
         terminated = fell & ~diverged
         truncated = (episode.episode_step >= self.max_episode_steps) | diverged
+        restart = episode.restart.copy()  # next-step autoreset: ended last step, reset now
+        if self._next_step:
+            terminated &= ~restart
+            truncated &= ~restart
         done = terminated | truncated
         info = StepInfo(
             reward_terms=terms,
@@ -304,20 +339,70 @@ class LocomotionEnv:
         obs[:] = self._observe(quantities)
         if np.count_nonzero(done):
             ids = np.flatnonzero(done)
-            info["final_obs"] = obs[ids].copy()
+            if not self._next_step:
+                final = np.full(self.num_envs, None, dtype=object)
+                final[ids] = list(obs[ids])  # rows of a copy: the resets below overwrite obs
+                info["final_obs"], info["_final_obs"] = final, done.copy()
             info["final_state"] = self.state(ids)
             info["done_ids"] = ids
             if self.curriculum is not None:
                 commanded = self.commands.values[ids, 0] * self.config.episode_length_s
                 self.curriculum.update(ids, self._walked(ids), commanded)
-            self.reset_robots(ids)
-            obs[ids] = self._observe(ids=ids)
+            if not self._next_step:
+                self.reset_robots(ids)
+                obs[ids] = self._observe(ids=ids)
+        if self._next_step:
+            if np.count_nonzero(restart):  # their actions are ignored: a new episode starts
+                ids = np.flatnonzero(restart)
+                self.reset_robots(ids)
+                obs[ids] = self._observe(ids=ids)
+                reward[ids] = 0.0
+            episode.restart[:] = done
         if self.curriculum is not None:
             info["terrain_level"] = self.curriculum.levels.astype(np.float64)
         return obs.copy(), reward, terminated, truncated, info
 
-    def close(self) -> None:
+    def render(self) -> tuple[np.ndarray, ...] | None:
+        """One RGB frame [H, W, 3] uint8 per robot, each from a camera following it (in
+        `rgb_array` mode; None otherwise)."""
+        if self.render_mode is None:
+            return None
+        return tuple(self._camera.frame(state) for state in self.sim.state)
+
+    def close(self, **kwargs: Any) -> None:
+        if self.closed:
+            return
+        self._camera.close()
         self.sim.close()
+        self.closed = True
+
+    @property
+    def np_random(self) -> np.random.Generator:
+        """The env's random generator (commands, randomization, resets)."""
+        return self.rng
+
+    @np_random.setter
+    def np_random(self, value: np.random.Generator) -> None:
+        self.rng = value
+
+    def get_attr(self, name: str) -> tuple[Any, ...]:
+        """Attribute `name` for every robot: one value, as the robots share one env."""
+        return (getattr(self, name),) * self.num_envs
+
+    def set_attr(self, name: str, values: Any) -> None:
+        """Sets attribute `name`; every robot shares it, so `values` is one value or a list of
+        equal ones."""
+        if isinstance(values, (list, tuple)):
+            if any(v is not values[0] and v != values[0] for v in values):
+                raise ValueError(f"the robots share one env: '{name}' takes one value")
+            values = values[0]
+        setattr(self, name, values)
+
+    def call(self, name: str, *args: Any, **kwargs: Any) -> tuple[Any, ...]:
+        """Calls method `name` once (the robots share one env); its result for every robot."""
+        attribute = getattr(self, name)
+        result = attribute(*args, **kwargs) if callable(attribute) else attribute
+        return (result,) * self.num_envs
 
     # -- resets ------------------------------------------------------------------------------
 
@@ -359,6 +444,7 @@ class LocomotionEnv:
         self.episode.last_actions[ids] = 0.0
         self.episode.own_actions[ids] = 0.0
         self.episode.episode_step[ids] = 0
+        self.episode.restart[ids] = False
         self.commands.reset(ids, self.rng)
 
     # -- per-step quantities -----------------------------------------------------------------

@@ -10,15 +10,14 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-import mujoco
 import numpy as np
 from pettingzoo import ParallelEnv
 
 from mademos.envs.locomotion import LocomotionEnv
 from mademos.envs.multiagent import ActionMode, BatchedMultiAgentEnv
 from mademos.envs.registry import make
-
-RENDER_SIZE = (480, 640)  # height, width
+from mademos.envs.rendering import RobotCamera
+from mademos.envs.step_info import final_observations, robot_info
 
 
 class MademosParallelEnv(ParallelEnv):
@@ -44,8 +43,7 @@ class MademosParallelEnv(ParallelEnv):
         self.possible_agents = list(self.batched.possible_agents)
         self.agents: list[str] = []
         self.state_space = self.batched.state_space
-        self._renderer: mujoco.Renderer | None = None
-        self._render_data: mujoco.MjData | None = None
+        self._camera = RobotCamera(env.model)
 
     def observation_space(self, agent: str):
         return self.batched.observation_space(agent)
@@ -72,8 +70,8 @@ class MademosParallelEnv(ParallelEnv):
         done = bool(terminations[self.agents[0]][0] or truncations[self.agents[0]][0])
         if done and "final_obs" in info:
             # the batched env already reset the robot; report the episode's last observation
-            obs = self.batched.split(info["final_obs"])
-        agent_info = self._agent_info(info)
+            obs = self.batched.split(final_observations(info))
+        agent_info = robot_info(info)
         result = (
             {a: obs[a][0] for a in self.agents},
             {a: float(rewards[a][0]) for a in self.agents},
@@ -85,16 +83,6 @@ class MademosParallelEnv(ParallelEnv):
             self.agents = []
         return result
 
-    @staticmethod
-    def _agent_info(info: dict[str, Any]) -> dict[str, Any]:
-        """Per-robot scalars of the batched step info (reward terms, velocity, falls)."""
-        return {
-            "reward_terms": {k: float(v[0]) for k, v in info["reward_terms"].items()},
-            "forward_velocity": float(info["forward_velocity"][0]),
-            "target_velocity": float(info["target_velocity"][0]),
-            "fell": bool(info["fell"][0]),
-        }
-
     def state(self) -> np.ndarray:
         return self.batched.state()[0]
 
@@ -102,24 +90,10 @@ class MademosParallelEnv(ParallelEnv):
         """An RGB frame [H, W, 3] uint8 following the robot (offscreen MuJoCo rendering)."""
         if self.render_mode is None:
             return None
-        env = self.batched.env
-        if self._renderer is None:
-            self._renderer = mujoco.Renderer(env.model, *RENDER_SIZE)
-            self._render_data = mujoco.MjData(env.model)
-        data = self._render_data
-        mujoco.mj_setState(env.model, data, env.sim.state[0], mujoco.mjtState.mjSTATE_FULLPHYSICS)
-        mujoco.mj_forward(env.model, data)
-        camera = mujoco.MjvCamera()
-        camera.type = mujoco.mjtCamera.mjCAMERA_TRACKING
-        camera.trackbodyid = 1
-        camera.distance, camera.azimuth, camera.elevation = 2.0, 135.0, -20.0
-        self._renderer.update_scene(data, camera)
-        return self._renderer.render()
+        return self._camera.frame(self.batched.env.sim.state[0])
 
     def close(self) -> None:
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
+        self._camera.close()
         self.batched.close()
 
     @property

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from mademos.catalog import env_config_dir, registered
 from mademos.config import build, load_yaml, merge, to_dict
 from mademos.envs.config import EnvConfig, RewardConfig
 from mademos.envs.locomotion import LocomotionEnv
@@ -16,16 +16,6 @@ CUSTOM = "terrain"  # make("terrain", urdf=PATH): any URDF on the default terrai
 BASE_OF_CUSTOM = "_terrain"
 # env config sections that describe one robot: dropped when an env is given another robot
 ROBOT_SPECIFIC = ("branches", "feet", "default_angles", "base_height", "gait", "termination")
-
-
-def env_config_dir() -> Path:
-    return Path(str(resources.files("mademos.configs") / "envs"))
-
-
-def registered() -> list[str]:
-    """Names of the registered envs (`quadruped_flat`, `humanoid_terrain`, ...); `terrain`
-    (any URDF, given as `urdf=`) is always available too."""
-    return sorted(p.stem for p in env_config_dir().glob("*.yaml") if not p.stem.startswith("_"))
 
 
 def load_env_dict(name_or_path: str | Path) -> dict[str, Any]:
@@ -79,12 +69,28 @@ def env_config(name: str, overrides: dict[str, Any] | None = None) -> EnvConfig:
     return build(EnvConfig, data, where=f"env '{name}'")
 
 
-def make(name: str, num_envs: int = 1, seed: int | None = None, **overrides: Any) -> LocomotionEnv:
-    """A batched env of `num_envs` robots.
+def make(
+    name: str,
+    num_envs: int = 1,
+    seed: int | None = None,
+    render_mode: str | None = None,
+    autoreset_mode: str = "SameStep",
+    **overrides: Any,
+) -> LocomotionEnv:
+    """A batched env of `num_envs` robots (a `gymnasium.vector.VectorEnv`).
 
     Args:
         name: a registered env, `terrain` (with `urdf=PATH`) or a path to an env YAML file.
+        render_mode: None or `rgb_array`.
+        autoreset_mode: Gymnasium's `SameStep` or `NextStep` (`gymnasium.vector.AutoresetMode`).
         overrides: nested config values, e.g. `sim={"nthread": 1}`, `terrain=None`.
     """
     config = env_config(name, overrides)
-    return LocomotionEnv(config, num_envs=num_envs, seed=seed, name=Path(str(name)).stem)
+    return LocomotionEnv(
+        config,
+        num_envs=num_envs,
+        seed=seed,
+        name=Path(str(name)).stem,
+        render_mode=render_mode,
+        autoreset_mode=autoreset_mode,
+    )

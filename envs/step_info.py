@@ -5,7 +5,7 @@ multi-agent and PettingZoo views read it; it is a dict, as Gymnasium's vector en
 
 from __future__ import annotations
 
-from typing import TypedDict
+from typing import Any, TypedDict
 
 import numpy as np
 
@@ -36,7 +36,10 @@ class StepInfo(EveryStepInfo, total=False):
             robots).
         done_ids: [K] robots whose episode ended (present only when K > 0); they have already
             been reset.
-        final_obs: [K, D] their last observation before the reset.
+        final_obs: [N] object array (Gymnasium's convention): a finished robot's last
+            observation [D] before the reset, None for the others; `final_observations(info)`
+            stacks them [K, D].
+        _final_obs: [N] bool, the robots that have a final observation.
         final_state: [K, S] their last privileged state before the reset.
         terrain_level: [N] curriculum row of each robot (envs with a terrain curriculum).
         object_held: [N] bool, the carried object is in the hands (envs with a held object).
@@ -49,6 +52,7 @@ class StepInfo(EveryStepInfo, total=False):
 
     done_ids: np.ndarray
     final_obs: np.ndarray
+    _final_obs: np.ndarray
     final_state: np.ndarray
     terrain_level: np.ndarray
     object_held: np.ndarray
@@ -57,3 +61,20 @@ class StepInfo(EveryStepInfo, total=False):
     object_tilt: np.ndarray
     object_offset: np.ndarray
     grip_force: np.ndarray
+
+
+def final_observations(info: StepInfo) -> np.ndarray:
+    """The last observations [K, D] of the robots whose episode ended in the step (in the order
+    of `info["done_ids"]`)."""
+    return np.stack(list(info["final_obs"][info["done_ids"]]))
+
+
+def robot_info(info: StepInfo, robot: int = 0) -> dict[str, Any]:
+    """One robot's scalars of a step's info (reward terms, velocity, falls), as single-robot
+    envs report them."""
+    return {
+        "reward_terms": {k: float(v[robot]) for k, v in info["reward_terms"].items()},
+        "forward_velocity": float(info["forward_velocity"][robot]),
+        "target_velocity": float(info["target_velocity"][robot]),
+        "fell": bool(info["fell"][robot]),
+    }

@@ -7,6 +7,10 @@ from mademos.robot import Motor, Robot
 # before anything imports MuJoCo, which reads MUJOCO_GL once (nothing above imports it)
 choose_mujoco_gl()
 
+from mademos.catalog import register_gymnasium_ids  # noqa: E402 (after MUJOCO_GL, as the rest)
+
+register_gymnasium_ids()  # gymnasium.make("mademos/NAME-v0"); the envs load on first make
+
 
 def load_run(run_dir, checkpoint="last"):
     """Loads a training run: its config, `make_env(num_envs, view=...)`, `parallel_env()` and a

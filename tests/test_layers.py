@@ -22,7 +22,11 @@ SOURCES = {
 }
 # (layer, module prefixes, third-party packages it must not import), lowest first
 LAYERS = [
-    ("base", ("mademos.errors", "mademos.config", "mademos.gl_backend"), ("mujoco", "torch")),
+    (
+        "base",
+        ("mademos.errors", "mademos.config", "mademos.gl_backend", "mademos.catalog"),
+        ("mujoco", "torch"),
+    ),
     ("robot", ("mademos.robot",), ("mujoco", "torch")),
     ("envs", ("mademos.envs",), ("torch",)),
     ("algos", ("mademos.algos",), ("mujoco",)),

@@ -10,6 +10,7 @@ import pytest
 
 from mademos import ConfigError
 from mademos.envs import make, registered
+from mademos.envs.step_info import final_observations
 
 FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
@@ -130,10 +131,12 @@ def test_timeout_truncates_and_autoresets_with_final_obs():
         assert not truncated.any() and "final_obs" not in info
     obs, _, terminated, truncated, info = env.step(zeros(env))
     assert truncated.all() and not terminated.any()
-    assert info["final_obs"].shape == (2, 41) and list(info["done_ids"]) == [0, 1]
+    final = final_observations(info)
+    assert final.shape == (2, 41) and list(info["done_ids"]) == [0, 1]
+    assert info["_final_obs"].tolist() == [True, True] and info["final_obs"].dtype == object
     assert info["final_state"].shape == (2, env.state_dim)
     # the final state describes the same last step as the final observation
-    np.testing.assert_array_equal(info["final_state"][:, :41], info["final_obs"])
+    np.testing.assert_array_equal(info["final_state"][:, :41], final)
     np.testing.assert_array_equal(env.state()[:, :41], obs)  # and the state follows the reset
     assert (env.episode.episode_step == 0).all()
     np.testing.assert_allclose(obs[:, 3:5], [[0.0, 1.0]] * 2, atol=1e-6)  # new episode's clock
