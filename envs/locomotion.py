@@ -376,6 +376,25 @@ class LocomotionEnv(gym.vector.VectorEnv):
         self.sim.close()
         self.closed = True
 
+    def __getstate__(self) -> dict[str, Any]:
+        """What pickling and deepcopy keep: how to build the env again, and everything it has
+        done since (`state_dict`); MuJoCo's rollout threads are rebuilt on load."""
+        build = (
+            self.config,
+            self.num_envs,
+            None,
+            self.name,
+            self.render_mode,
+            self.metadata["autoreset_mode"],
+        )
+        return {"build": build, "state": self.state_dict(), "closed": self.closed}
+
+    def __setstate__(self, saved: dict[str, Any]) -> None:
+        self.__init__(*saved["build"])
+        self.load_state_dict(saved["state"])
+        if saved["closed"]:
+            self.close()
+
     @property
     def np_random(self) -> np.random.Generator:
         """The env's random generator (commands, randomization, resets)."""

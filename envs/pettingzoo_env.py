@@ -7,6 +7,7 @@ robot's episode ends; call `reset` to start the next one.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping
 from typing import Any
 
@@ -15,9 +16,10 @@ from pettingzoo import ParallelEnv
 
 from mademos.envs.locomotion import LocomotionEnv
 from mademos.envs.multiagent import ActionMode, BatchedMultiAgentEnv
-from mademos.envs.registry import make
+from mademos.envs.registry import env_config, make
 from mademos.envs.rendering import RobotCamera
 from mademos.envs.step_info import final_observations, robot_info
+from mademos.errors import ConfigError
 
 
 class MademosParallelEnv(ParallelEnv):
@@ -26,20 +28,36 @@ class MademosParallelEnv(ParallelEnv):
     Args:
         env: a `LocomotionEnv` with num_envs=1.
         action_mode: `global` (each agent acts on all motors, actions summed) or `local`.
-        render_mode: None or `rgb_array`.
+        render_mode: None, `rgb_array` (offscreen frames) or `human` (MuJoCo's viewer; needs
+            a display).
     """
 
-    metadata = {"name": "mademos", "render_modes": ["rgb_array"], "is_parallelizable": True}  # noqa: RUF012
+    metadata = {  # noqa: RUF012
+        "name": "mademos",
+        "render_modes": ["human", "rgb_array"],
+        "is_parallelizable": True,
+    }
 
     def __init__(
         self, env: LocomotionEnv, action_mode: ActionMode = "global", render_mode: str | None = None
     ):
         if env.num_envs != 1:
             raise ValueError(f"MademosParallelEnv runs one robot, got num_envs={env.num_envs}")
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode must be None or 'rgb_array', got '{render_mode}'")
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ConfigError(
+                f"render_mode must be None, 'human' or 'rgb_array', got '{render_mode}'"
+            )
+        if render_mode == "human" and not has_display():
+            raise ConfigError(
+                "render_mode='human' opens MuJoCo's viewer, which needs a display, and there "
+                "is none (DISPLAY and WAYLAND_DISPLAY are unset); use render_mode='rgb_array' "
+                "for frames, or `mademos render` for a video"
+            )
         self.batched = BatchedMultiAgentEnv(env, action_mode)
         self.render_mode = render_mode
+        # PettingZoo's convention: a versioned name per env
+        self.metadata = {**self.metadata, "name": f"mademos_{env.name}_v0"}
+        self._viewer: Any = None
         self.possible_agents = list(self.batched.possible_agents)
         self.agents: list[str] = []
         self.state_space = self.batched.state_space
@@ -87,12 +105,32 @@ class MademosParallelEnv(ParallelEnv):
         return self.batched.state()[0]
 
     def render(self) -> np.ndarray | None:
-        """An RGB frame [H, W, 3] uint8 following the robot (offscreen MuJoCo rendering)."""
+        """An RGB frame [H, W, 3] uint8 following the robot (offscreen MuJoCo rendering), or in
+        `human` mode the robot shown in MuJoCo's viewer (None)."""
         if self.render_mode is None:
             return None
-        return self._camera.frame(self.batched.env.sim.state[0])
+        state = self.batched.env.sim.state[0]
+        if self.render_mode == "human":
+            self._show(state)
+            return None
+        return self._camera.frame(state)
+
+    def _show(self, state: np.ndarray) -> None:
+        import mujoco
+        import mujoco.viewer
+
+        model = self.batched.env.model
+        if self._viewer is None:
+            self._viewer_data = mujoco.MjData(model)
+            self._viewer = mujoco.viewer.launch_passive(model, self._viewer_data)
+        mujoco.mj_setState(model, self._viewer_data, state, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+        mujoco.mj_forward(model, self._viewer_data)
+        self._viewer.sync()
 
     def close(self) -> None:
+        if self._viewer is not None:
+            self._viewer.close()
+            self._viewer = None
         self._camera.close()
         self.batched.close()
 
@@ -101,12 +139,26 @@ class MademosParallelEnv(ParallelEnv):
         return self
 
 
+def has_display() -> bool:
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
 def parallel_env(
-    name: str, action_mode: ActionMode = "global", render_mode: str | None = None, **overrides: Any
+    name: str,
+    action_mode: ActionMode = "global",
+    render_mode: str | None = None,
+    max_cycles: int | None = None,
+    **overrides: Any,
 ) -> MademosParallelEnv:
     """A PettingZoo ParallelEnv over one robot of env `name` (registered, `terrain` with
-    `urdf=PATH`, or an env YAML file). `seed` may be passed as an override."""
+    `urdf=PATH`, or an env YAML file). `seed` may be passed as an override; `max_cycles`
+    (PettingZoo's name) truncates episodes after that many steps (the env's
+    `episode_length_s` otherwise)."""
     seed = overrides.pop("seed", None)
-    sim = {"nthread": 1, **overrides.pop("sim", {})}
-    env = make(name, num_envs=1, seed=seed, sim=sim, **overrides)
+    overrides["sim"] = {"nthread": 1, **overrides.get("sim", {})}
+    if max_cycles is not None:
+        if max_cycles < 1:
+            raise ConfigError(f"max_cycles must be at least 1, got {max_cycles}")
+        overrides["episode_length_s"] = max_cycles * env_config(name, overrides).dt
+    env = make(name, num_envs=1, seed=seed, **overrides)
     return MademosParallelEnv(env, action_mode=action_mode, render_mode=render_mode)

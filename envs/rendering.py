@@ -36,6 +36,12 @@ class RobotCamera:
         self._renderer.update_scene(data, camera)
         return self._renderer.render()
 
+    def __getstate__(self) -> dict:
+        return {"model": self.model}  # an OpenGL context does not pickle: made again on use
+
+    def __setstate__(self, saved: dict) -> None:
+        self.__init__(saved["model"])
+
     def close(self) -> None:
         if self._renderer is not None:
             self._renderer.close()

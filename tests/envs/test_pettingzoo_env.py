@@ -9,6 +9,7 @@ from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test, ren
 from pettingzoo.utils.conversions import parallel_to_aec
 
 from mademos.envs import make, parallel_env, registered
+from mademos.errors import ConfigError
 
 CASES = [(name, mode) for name in registered() for mode in ("global", "local")]
 pytestmark = pytest.mark.filterwarnings("ignore:.*(infinity|recommend agents).*:UserWarning")
@@ -111,3 +112,26 @@ def test_rendered_frames_show_the_robot_and_follow_its_motion():
     changed = np.abs(moved.astype(int) - first.astype(int)).max(axis=2) > 30
     assert changed.mean() > 0.005  # the limbs moved in the picture
     env.close()
+
+
+def test_max_cycles_truncates_episodes_as_pettingzoo_envs_do():
+    env = parallel_env("quadruped_flat", max_cycles=7)
+    env.reset(seed=0)
+    steps = 0
+    while env.agents:
+        *_, truncations, _ = env.step({a: np.zeros(env.action_space(a).shape) for a in env.agents})
+        steps += 1
+    assert steps == 7 and all(truncations.values())
+    assert env.metadata["name"] == "mademos_quadruped_flat_v0"
+    env.close()
+    with pytest.raises(ConfigError, match="max_cycles must be at least 1"):
+        parallel_env("quadruped_flat", max_cycles=0)
+
+
+def test_human_rendering_without_a_display_is_one_clear_error(monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    with pytest.raises(ConfigError, match="needs a display"):
+        parallel_env("quadruped_flat", render_mode="human")
+    with pytest.raises(ConfigError, match="render_mode must be"):
+        parallel_env("quadruped_flat", render_mode="video")
