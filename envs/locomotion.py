@@ -434,6 +434,14 @@ class LocomotionEnv(gym.vector.VectorEnv):
             )
         self.curriculum.levels[:] = level
 
+    def restart(self, ids: np.ndarray) -> np.ndarray:
+        """Starts a new episode for robots `ids` [K] now (a caller's partial reset, as TorchRL
+        asks for finished robots); returns their observations [K, D]."""
+        ids = np.asarray(ids, dtype=np.int64)
+        self.reset_robots(ids)
+        self.episode.obs[ids] = self._observe(ids=ids)
+        return self.episode.obs[ids].copy()
+
     def reset_robots(self, ids: np.ndarray) -> None:
         """Puts robots `ids` [K] back at the start of an episode: on their tile, standing,
         with a small random joint offset, a new command and (with DR) a new model variant."""
