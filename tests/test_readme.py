@@ -7,6 +7,7 @@ import shutil
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from mademos.envs.locomotion import LocomotionEnv
 
@@ -17,11 +18,11 @@ def python_blocks() -> list[str]:
     return re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.DOTALL)
 
 
-def test_the_readme_has_its_three_python_examples():
+def test_the_readme_has_its_four_python_examples():
     blocks = python_blocks()
-    assert len(blocks) == 3
+    assert len(blocks) == 4
     assert "parallel_env(" in blocks[0] and "load_run(" in blocks[1]
-    assert "decouple_run(" in blocks[2]
+    assert "decouple_run(" in blocks[2] and "TorchRLEnv(" in blocks[3]
 
 
 def test_the_readme_examples_step_a_loaded_run_for_full_episodes(
@@ -29,7 +30,7 @@ def test_the_readme_examples_step_a_loaded_run_for_full_episodes(
 ):
     monkeypatch.chdir(tmp_path)
     shutil.copytree(finished_run("demos"), tmp_path / "runs" / "quadruped_flat-demos")
-    first, second, _ = python_blocks()
+    first, second, *_ = python_blocks()
     exec(first, {})
     steps, episodes_ended = {1: 0, 16: 0}, {1: 0, 16: 0}
     step = LocomotionEnv.step
@@ -58,3 +59,12 @@ def test_the_readme_decoupling_example_writes_the_decoupled_run(
     assert (run / "checkpoints" / "decoupled.pt").is_file()
     assert namespace["run"].subsets == namespace["record"]["subsets"]
     assert namespace["robot_action"].shape == (16, 12)
+
+
+def test_the_readme_example_of_other_tools_runs():
+    pytest.importorskip("supersuit")
+    pytest.importorskip("stable_baselines3")
+    namespace: dict = {}
+    exec(python_blocks()[3], namespace)
+    assert namespace["obs"].shape == (8, 14)
+    assert namespace["rollout"]["left_leg", "observation"].shape == (256, 10, 20)
