@@ -593,9 +593,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     train.add_argument(
         "--logger",
-        choices=["none", "wandb"],
-        help="where metrics go besides metrics.csv (default: none; wandb is offline without "
-        "an account)",
+        type=lambda text: ",".join(name_list(["none", "csv", "wandb", "tensorboard"])(text)),
+        metavar="NAME[,NAME...]",
+        help="where metrics go besides metrics.csv: none, or wandb and/or tensorboard "
+        "(default: none; wandb is offline without an account)",
     )
     train.add_argument("--resume", metavar="RUN_DIR", help="continue a stopped run")
     train.add_argument(

@@ -51,50 +51,110 @@ def _format(value: Any) -> str:
     return f"{value:.6g}" if isinstance(value, float) else str(value)
 
 
-class WandbLogger:
-    """Weights & Biases: project `mademos` and online when an account is configured
-    (WANDB_API_KEY or a login), offline otherwise; wandb's own WANDB_MODE, WANDB_PROJECT and
-    WANDB_ENTITY, when set, win."""
+class SafeLogger:
+    """A logger that warns once and switches itself off when its backend fails; subclasses
+    implement `_open`, `_log` and `_close` and never raise out of these methods."""
 
-    def __init__(self, run_dir: Path, name: str, config: dict[str, Any], resume_id: str | None):
-        self.run = None
+    name = "logger"
+
+    def __init__(self) -> None:
+        self.backend: Any = None
+
+    def _guarded(self, action, *args: Any) -> None:
+        if self.backend is None:
+            return
+        try:
+            action(*args)
+        except Exception as err:  # a logger must never stop training
+            self._fail(err)
+
+    def log(self, row: dict[str, float], step: int) -> None:
+        self._guarded(self._log, row, step)
+
+    def close(self) -> None:
+        self._guarded(self._close)
+        self.backend = None
+
+    def _fail(self, err: Exception) -> None:
+        warnings.warn(f"{self.name} logging switched off: {err}", stacklevel=4)
+        self.backend = None
+
+    def _log(self, row: dict[str, float], step: int) -> None:
+        raise NotImplementedError
+
+    def _close(self) -> None:
+        raise NotImplementedError
+
+
+class WandbLogger(SafeLogger):
+    """Weights & Biases: online when an account is configured (WANDB_API_KEY or a login),
+    offline otherwise. The project is `project` when given, else WANDB_PROJECT, else
+    `mademos`; WANDB_MODE and WANDB_ENTITY, when set, win over our choices."""
+
+    name = "wandb"
+
+    def __init__(
+        self,
+        run_dir: Path,
+        name: str,
+        config: dict[str, Any],
+        resume_id: str | None,
+        project: str | None = None,
+    ):
+        super().__init__()
         try:
             import wandb
 
-            self.run = wandb.init(
-                **wandb_settings(os.environ),
+            settings = wandb_settings(os.environ)
+            if project is not None:
+                settings["project"] = project
+            self.backend = wandb.init(
+                **settings,
                 name=name,
                 dir=str(run_dir),
                 config=config,
                 id=resume_id,
                 resume="allow" if resume_id else None,
             )
-        except Exception as err:  # a logger must never stop training
+        except Exception as err:
+            self.backend = True  # so that _fail reports it
             self._fail(err)
 
     @property
     def run_id(self) -> str | None:
-        return None if self.run is None else self.run.id
+        return None if self.backend is None else self.backend.id
 
-    def log(self, row: dict[str, float], step: int) -> None:
-        if self.run is None:
-            return
+    def _log(self, row: dict[str, float], step: int) -> None:
+        self.backend.log(row, step=step)
+
+    def _close(self) -> None:
+        self.backend.finish()
+
+
+class TensorBoardLogger(SafeLogger):
+    """TensorBoard event files in RUN/tensorboard (`tensorboard --logdir RUN`): every metric
+    as a scalar against env steps. Needs the tensorboard package."""
+
+    name = "tensorboard"
+
+    def __init__(self, run_dir: Path):
+        super().__init__()
         try:
-            self.run.log(row, step=step)
+            from torch.utils.tensorboard import SummaryWriter
+
+            self.backend = SummaryWriter(log_dir=str(run_dir / "tensorboard"))
         except Exception as err:
+            self.backend = True
             self._fail(err)
 
-    def close(self) -> None:
-        if self.run is None:
-            return
-        try:
-            self.run.finish()
-        except Exception as err:
-            self._fail(err)
+    def _log(self, row: dict[str, float], step: int) -> None:
+        for key, value in row.items():
+            if isinstance(value, float) and math.isfinite(value):
+                self.backend.add_scalar(key, value, global_step=step)
+        self.backend.flush()
 
-    def _fail(self, err: Exception) -> None:
-        warnings.warn(f"wandb logging switched off: {err}", stacklevel=3)
-        self.run = None
+    def _close(self) -> None:
+        self.backend.close()
 
 
 def wandb_settings(environ: Mapping[str, str]) -> dict[str, str]:

@@ -28,7 +28,7 @@ from mademos.errors import ConfigError
 
 DEFAULT_ALGO, DEFAULT_ENV = "demos", "humanoid_terrain"
 COMPILE_MIN_ITERATIONS = 200
-LOGGERS = ("none", "wandb")
+LOGGERS = ("none", "csv", "wandb", "tensorboard")  # csv: metrics.csv, always written
 
 
 @dataclass
@@ -42,7 +42,9 @@ class RunnerConfig:
         seed: seeds the env, torch and minibatch order.
         save_interval: iterations between checkpoints.
         keep_checkpoints: how many iteration checkpoints to keep (plus `last.pt`).
-        logger: `none` or `wandb` (offline when no account is configured).
+        logger: where metrics go besides metrics.csv: `none`, or some of `wandb` (offline
+            when no account is configured) and `tensorboard`, separated by commas.
+        project: the wandb project (default: WANDB_PROJECT, else `mademos`).
         device: `auto` (GPU when present), `cpu` or `cuda`.
         torch_threads: CPU threads for the networks (0: leave torch's default).
         rollout_threads: CPU threads for the networks while collecting (0: as
@@ -65,6 +67,7 @@ class RunnerConfig:
     save_interval: int = 50
     keep_checkpoints: int = 3
     logger: str = "none"
+    project: str | None = None
     device: str = "auto"
     torch_threads: int = 0
     rollout_threads: int = 1
@@ -79,8 +82,12 @@ class RunnerConfig:
             raise ValueError("save_interval and keep_checkpoints must be at least 1")
         if self.torch_threads < 0 or self.rollout_threads < 0:
             raise ValueError("torch_threads and rollout_threads must be at least 0")
-        if self.logger not in LOGGERS:
-            raise ValueError(f"logger must be one of {LOGGERS}, got '{self.logger}'")
+        unknown = [name for name in self.logger.split(",") if name not in LOGGERS]
+        if unknown:
+            raise ValueError(
+                f"logger takes some of {', '.join(LOGGERS)} separated by commas, got "
+                f"'{self.logger}'"
+            )
         if self.device not in ("auto", "cpu", "cuda"):
             raise ValueError(f"device must be auto, cpu or cuda, got '{self.device}'")
         if self.precision not in PRECISIONS:

@@ -31,7 +31,7 @@ from mademos.training import checkpoint
 from mademos.training.collector import RolloutCollector
 from mademos.training.distributed import Group
 from mademos.training.init_from import start_from
-from mademos.training.loggers import CsvLogger, WandbLogger
+from mademos.training.loggers import CsvLogger, SafeLogger, TensorBoardLogger, WandbLogger
 from mademos.training.plots import connection_grid, learning_curve, read_metrics
 from mademos.training.policies import make_actor_critic
 from mademos.training.run_dir import RunDir
@@ -172,13 +172,7 @@ class Trainer:
             self.collector.reset(self.seed)
         if self.group.is_main:  # on resume too: a --set given then changes what the run is
             self.files.write_config(to_dict(self.config))
-        self.wandb = (
-            WandbLogger(self.run_dir, self.run_dir.name, to_dict(config), self.wandb_id)
-            if r.logger == "wandb" and self.group.is_main
-            else None
-        )
-        if self.wandb is not None:
-            self.wandb_id = self.wandb.run_id
+        self.loggers: list[SafeLogger] = self._open_loggers() if self.group.is_main else []
         if not resume:
             self.save()  # iteration 0: a run stopped before its first save still resumes
 
@@ -219,8 +213,8 @@ class Trainer:
                 self.stopped = self.group.any(stop.requested)
         finally:
             bar.close()
-            if self.wandb is not None:
-                self.wandb.close()
+            for logger in self.loggers:
+                logger.close()
         if not self.stopped and self.group.is_main:
             self.make_plots()
         return self.run_dir
@@ -254,8 +248,8 @@ class Trainer:
         if not self.group.is_main:
             return row
         self.metrics.log(row)
-        if self.wandb is not None:
-            self.wandb.log(row, step=int(row["env_steps"]))
+        for logger in self.loggers:
+            logger.log(row, step=int(row["env_steps"]))
         return row
 
     def _agent_motors(self) -> torch.Tensor:
@@ -283,6 +277,25 @@ class Trainer:
         actor.mask.copy_(result.mask)
         self.group.broadcast_module(actor)  # every rank rank 0's mask (their rollouts differ)
         self._keep_frozen()
+
+    def _open_loggers(self) -> list[SafeLogger]:
+        """The loggers `runner.logger` names, besides metrics.csv (a wandb run keeps its id
+        across resumes)."""
+        names = self.config.runner.logger.split(",")
+        loggers: list[SafeLogger] = []
+        if "wandb" in names:
+            wandb = WandbLogger(
+                self.run_dir,
+                self.run_dir.name,
+                to_dict(self.config),
+                self.wandb_id,
+                self.config.runner.project,
+            )
+            self.wandb_id = wandb.run_id or self.wandb_id
+            loggers.append(wandb)
+        if "tensorboard" in names:
+            loggers.append(TensorBoardLogger(self.run_dir))
+        return loggers
 
     def _normalizer_states(self) -> dict[str, dict[str, torch.Tensor]] | None:
         """The normalizers' statistics before a rollout (with several processes)."""

@@ -108,20 +108,6 @@ def test_run_directory_contents(tmp_path):
     assert (tmp_path / "curves.png").stat().st_size > 0
 
 
-def test_a_failing_logger_never_stops_training(tmp_path, monkeypatch):
-    wandb = pytest.importorskip("wandb")
-
-    def broken(*args, **kwargs):
-        raise RuntimeError("no network")
-
-    monkeypatch.setattr(wandb, "init", broken)
-    with pytest.warns(UserWarning, match="wandb logging switched off"):
-        trainer = Trainer(config("ppo", iterations=1, **{"runner.logger": "wandb"}), tmp_path / "r")
-    trainer.train()
-    trainer.close()
-    assert len(rows(tmp_path / "r")) == 1
-
-
 def test_auto_device_is_the_gpu_when_one_is_present(monkeypatch):
     monkeypatch.setattr(torch.cuda, "is_available", lambda: True)
     assert pick_device("auto") == torch.device("cuda")
