@@ -328,10 +328,10 @@ def transfer_command(args: argparse.Namespace) -> None:
 
 
 def export_command(args: argparse.Namespace) -> None:
-    """Writes a run's policy (and its branch policies) as TorchScript into RUN/export/."""
+    """Writes a run's policy (and its branch policies) as TorchScript or ONNX into RUN/export/."""
     from mademos.export import export_run
 
-    for path in export_run(args.run_dir, args.checkpoint):
+    for path in export_run(args.run_dir, args.checkpoint, args.format):
         print(path)
 
 
@@ -722,10 +722,16 @@ def build_parser() -> argparse.ArgumentParser:
     exporting = commands.add_parser(
         "export",
         formatter_class=DefaultsShown,
-        help="a run's policy as TorchScript (RUN/export/policy.pt and one per branch)",
+        help="a run's policy as TorchScript or ONNX (RUN/export/policy.pt and one per branch)",
     )
     exporting.add_argument("run_dir")
     add_checkpoint_argument(exporting)
+    exporting.add_argument(
+        "--format",
+        choices=["torchscript", "onnx"],
+        default="torchscript",
+        help="TorchScript (.pt) or ONNX (.onnx, input obs, output action)",
+    )
     exporting.set_defaults(run=export_command)
 
     comparison = commands.add_parser(

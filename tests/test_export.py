@@ -39,3 +39,26 @@ def test_exported_modules_act_as_the_run_does(algo, finished_run, tmp_path, caps
             expected = np.stack([agent_policy(agent, o) for o in obs[agent]])
             np.testing.assert_allclose(got, expected, rtol=1e-5, atol=1e-6)
     env.close()
+
+
+@pytest.mark.parametrize("algo", ["demos", "ppo"])
+def test_onnx_modules_act_as_the_run_does(algo, finished_run, tmp_path, capsys):
+    runtime = pytest.importorskip("onnxruntime")
+    pytest.importorskip("onnxscript")
+    run_dir = shutil.copytree(finished_run(algo), tmp_path / "run")
+    assert main(["export", str(run_dir), "--format", "onnx"]) == 0
+    written = capsys.readouterr().out.split()
+    assert all(path.endswith(".onnx") for path in written)
+    run = load_run(run_dir)
+    env = run.make_env(5)  # another batch size than the exported example's
+    obs, _ = env.reset(seed=0)
+    merged = env.merge(obs).astype(np.float32)
+    policy = runtime.InferenceSession(str(run_dir / "export" / "policy.onnx"))
+    actions = policy.run(["action"], {"obs": merged})[0]
+    np.testing.assert_allclose(actions, run.policy(merged), rtol=1e-4, atol=1e-5)
+    if algo == "demos":
+        branch = runtime.InferenceSession(str(run_dir / "export" / "FL_leg.onnx"))
+        got = branch.run(["action"], {"obs": obs["FL_leg"].astype(np.float32)})[0]
+        expected = np.stack([run.agent_policy()("FL_leg", o) for o in obs["FL_leg"]])
+        np.testing.assert_allclose(got, expected, rtol=1e-4, atol=1e-5)
+    env.close()
