@@ -1,8 +1,8 @@
 """`mademos render`: a video of a run's deterministic policy on one robot, from MuJoCo's
 offscreen renderer with a camera that follows the robot (headless through EGL or OSMesa).
 
-GIFs are written with Pillow (a matplotlib dependency); mp4 needs imageio with its ffmpeg
-plugin (`pip install 'imageio[ffmpeg]'`).
+GIFs are written with Pillow; mp4 needs imageio with its ffmpeg plugin (`pip install
+'imageio[ffmpeg]'`, part of the `[interop]` extra).
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import importlib.util
+import sys
 
 import pytest
 from PIL import Image
@@ -39,10 +39,19 @@ def test_a_task_is_rendered_with_its_object_in_the_hands(finished_run, tmp_path)
     assert blue > 200
 
 
-@pytest.mark.skipif(
-    importlib.util.find_spec("imageio") is not None, reason="imageio is installed here"
-)
-def test_mp4_without_its_encoder_says_what_to_install(finished_run, tmp_path, capsys):
+def test_an_mp4_has_the_frames_of_its_length_and_rate(finished_run, tmp_path, capsys):
+    iio = pytest.importorskip("imageio.v3")
+    pytest.importorskip("imageio_ffmpeg")
+    out = tmp_path / "walk.mp4"
+    args = ["render", str(finished_run("demos")), "--out", str(out), "--seconds", "0.4"]
+    assert main([*args, "--fps", "25"]) == 0 and "10 frames" in capsys.readouterr().out
+    frames = iio.imread(out)
+    assert frames.shape[0] == 10 and frames.shape[1:] == (480, 640, 3)
+
+
+def test_mp4_without_its_encoder_says_what_to_install(finished_run, tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "imageio.v3", None)  # as if imageio were not installed
+    monkeypatch.setitem(sys.modules, "imageio", None)
     args = ["render", str(finished_run("ppo")), "--out", str(tmp_path / "a.mp4")]
     assert main(args) == 2
     assert "pip install 'imageio[ffmpeg]'" in capsys.readouterr().err
