@@ -68,9 +68,27 @@ class BuilderConfig:
     drop_height: float = 0.002
 
 
+def ground_material(spec: mujoco.MjSpec, squares: float) -> str:
+    """A checkered material for the ground (so that motion shows in videos; no physics),
+    `squares` checks per metre; returns its name."""
+    spec.add_texture(
+        name="checker",
+        type=mujoco.mjtTexture.mjTEXTURE_2D,
+        builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
+        rgb1=[0.55, 0.6, 0.65],
+        rgb2=[0.42, 0.47, 0.52],
+        width=64,
+        height=64,
+    )
+    material = spec.add_material(name="ground", texrepeat=[squares, squares], texuniform=True)
+    material.textures[int(mujoco.mjtTextureRole.mjTEXROLE_RGB)] = "checker"
+    return "ground"
+
+
 def add_plane(spec: mujoco.MjSpec, friction: float) -> None:
-    """The default ground: an infinite plane named `ground`."""
+    """The default ground: an infinite plane named `ground`, checkered every 0.5 m."""
     spec.worldbody.add_geom(
+        material=ground_material(spec, 2.0),
         name=GROUND,
         type=mujoco.mjtGeom.mjGEOM_PLANE,
         size=[0, 0, 0.05],

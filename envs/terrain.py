@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from mademos.envs.builder import GROUND, GROUND_BITS
+from mademos.envs.builder import GROUND, GROUND_BITS, ground_material
 
 TILE_TYPES = ("slope_up", "slope_down", "rough", "stairs_up", "stairs_down")
 
@@ -178,5 +178,5 @@ class Terrain:
             friction=[friction, 0.005, 0.0001],
             contype=GROUND_BITS[0],
             conaffinity=GROUND_BITS[1],
-            rgba=[0.45, 0.5, 0.45, 1],
+            material=ground_material(spec, 2.0),
         )

@@ -305,6 +305,8 @@ def render_command(args: argparse.Namespace) -> None:
         args.fps,
         args.seed,
         args.task,
+        args.robots,
+        not args.no_overlay,
         **malfunction_overrides(args),
     )
     print(f"{args.out}: {frames} frames")
@@ -683,7 +685,7 @@ def build_parser() -> argparse.ArgumentParser:
     rendering = commands.add_parser(
         "render",
         formatter_class=DefaultsShown,
-        help="a video of a run's policy on one robot (GIF, or mp4 with imageio[ffmpeg])",
+        help="a video of a run's policy, one camera per robot (GIF, or mp4 with imageio[ffmpeg])",
     )
     rendering.add_argument("run_dir")
     rendering.add_argument("--out", required=True, help="FILE.gif or FILE.mp4")
@@ -693,6 +695,12 @@ def build_parser() -> argparse.ArgumentParser:
     rendering.add_argument("--seed", type=int, default=1, help="the first episode's seed")
     rendering.add_argument(
         "--task", help="carry a task's object (humanoid_move_box, ...), as `transfer` does"
+    )
+    rendering.add_argument(
+        "--robots", type=positive_int, default=1, help="robots shown, each its own camera, tiled"
+    )
+    rendering.add_argument(
+        "--no-overlay", action="store_true", help="leave out the velocity and command text"
     )
     add_malfunction_arguments(rendering)
     rendering.set_defaults(run=render_command)

@@ -1,5 +1,6 @@
-"""`mademos render`: a video of a run's deterministic policy on one robot, from MuJoCo's
-offscreen renderer with a camera that follows the robot (headless through EGL or OSMesa).
+"""`mademos render`: a video of a run's deterministic policy, from MuJoCo's offscreen
+renderer with a camera that follows each robot (headless through EGL or OSMesa), on the
+checkered ground, with each robot's velocity and command written on it.
 
 GIFs are written with Pillow; mp4 needs imageio with its ffmpeg plugin (`pip install
 'imageio[ffmpeg]'`, part of the `[interop]` extra).
@@ -7,6 +8,7 @@ GIFs are written with Pillow; mp4 needs imageio with its ffmpeg plugin (`pip ins
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -14,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from mademos.config import merge
+from mademos.envs.rendering import RobotCamera
 from mademos.errors import MademosError
 from mademos.run import load_run
 from mademos.transfer import composed_for_task, task_overrides
@@ -29,38 +32,75 @@ def render_run(
     fps: int = 25,
     seed: int = 1,
     task: str | None = None,
+    robots: int = 1,
+    overlay: bool = True,
     **env_overrides: Any,
 ) -> int:
     """Renders `seconds` of the policy (a fallen robot starts a new episode) at `fps` frames
-    per second into `out` (.gif or .mp4); returns the number of frames. With a `task`, the
-    robot carries the task's object, its arms driven by the task's controller (`transfer`)."""
+    per second into `out` (.gif or .mp4); returns the number of frames. Each of `robots` robots
+    gets its own tracking camera, tiled in a grid; `overlay` writes each one's forward
+    velocity and command on its picture. With a `task`, the robots carry the task's object,
+    their arms driven by the task's controller (`transfer`)."""
     out = Path(out)
     if out.suffix not in FORMATS:
         raise MademosError(f"render: {out} must end in {' or '.join(FORMATS)}")
-    if fps < 1 or seconds <= 0:
-        raise MademosError(f"render: fps must be >= 1 and seconds > 0, got {fps} and {seconds}")
+    if fps < 1 or seconds <= 0 or robots < 1:
+        raise MademosError(
+            f"render: fps and robots must be >= 1 and seconds > 0, got {fps}, {robots} and "
+            f"{seconds}"
+        )
     if out.suffix == ".mp4":
         mp4_writer()  # before any rendering: a missing encoder is known now
     run = load_run(run_dir, checkpoint)
     if task is not None:
         env_overrides = merge(env_overrides, task_overrides(task, run))
-    env = run.parallel_env(render_mode="rgb_array", **env_overrides)
-    policy = run.policy if task is None else composed_for_task(run, env.batched)
+    env = run.make_env(robots, view="agents", **env_overrides)
+    policy = run.policy if task is None else composed_for_task(run, env)
+    camera = RobotCamera(env.env.model)
     try:
-        dt = env.batched.env.dt
+        dt = env.env.dt
         stride = max(1, round(1.0 / (fps * dt)))
         obs, _ = env.reset(seed=seed)
         frames = []
-        for step in range(round(seconds / dt)):
-            if not env.agents:  # the episode ended: go on with a new one
-                obs, _ = env.reset()
-            obs, *_ = env.step(policy(obs))
+        for step in range(round(seconds / dt)):  # finished robots restart in the same step
+            obs, _, _, _, infos = env.step(policy(obs))
             if step % stride == 0:
-                frames.append(env.render())
+                info = infos[env.agents[0]]
+                pictures = [camera.frame(state) for state in env.env.sim.state]
+                if overlay:
+                    velocity, target = info["forward_velocity"], info["target_velocity"]
+                    pictures = [
+                        captioned(p, f"{velocity[i]:+.2f} m/s (command {target[i]:.2f})")
+                        for i, p in enumerate(pictures)
+                    ]
+                frames.append(tiled(pictures))
     finally:
+        camera.close()
         env.close()
     write_video(frames, out, round(1.0 / (stride * dt)))
     return len(frames)
+
+
+def captioned(picture: np.ndarray, text: str) -> np.ndarray:
+    """The picture [H, W, 3] with `text` in its top-left corner."""
+    from PIL import Image, ImageDraw
+
+    image = Image.fromarray(picture)
+    draw = ImageDraw.Draw(image)
+    draw.rectangle([0, 0, 8 + 7 * len(text), 22], fill=(0, 0, 0))
+    draw.text((5, 5), text, fill=(255, 255, 255))
+    return np.asarray(image)
+
+
+def tiled(pictures: Sequence[np.ndarray]) -> np.ndarray:
+    """K pictures [H, W, 3] in a grid of ceil(sqrt K) columns (empty cells black)."""
+    columns = math.ceil(math.sqrt(len(pictures)))
+    rows = math.ceil(len(pictures) / columns)
+    blank = np.zeros_like(pictures[0])
+    cells = list(pictures) + [blank] * (rows * columns - len(pictures))
+    return np.concatenate(
+        [np.concatenate(cells[r * columns : (r + 1) * columns], axis=1) for r in range(rows)]
+    )
 
 
 def write_video(frames: Sequence[np.ndarray], out: Path, fps: int) -> None:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import sys
 
+import numpy as np
 import pytest
 from PIL import Image
 
@@ -20,6 +21,19 @@ def test_a_gif_has_the_frames_of_its_length_and_rate(finished_run, tmp_path, cap
         assert gif.size[0] > 100 and gif.size[1] > 100
         frame = gif.convert("RGB")
         assert len(set(frame.getdata())) > 10  # a picture, not a blank frame
+
+
+def test_several_robots_are_tiled_and_captioned(finished_run, tmp_path):
+    out = tmp_path / "four.gif"
+    args = ["render", str(finished_run("demos")), "--out", str(out), "--seconds", "0.04"]
+    assert main([*args, "--robots", "4"]) == 0
+    with Image.open(out) as gif:
+        frame = np.asarray(gif.convert("RGB"))
+    assert frame.shape == (960, 1280, 3)  # 2 x 2 cameras of 480 x 640
+    caption = frame[2:20, 2:150]  # white text on black, in every tile's corner
+    assert (caption.max(axis=2) > 200).any() and (caption.max(axis=2) < 30).mean() > 0.5
+    plain = tmp_path / "plain.gif"
+    assert main([*args, "--no-overlay", "--out", str(plain)]) == 0
 
 
 def test_a_broken_motor_can_be_rendered(finished_run, tmp_path):
