@@ -40,13 +40,15 @@ def read_runs(runs: Path) -> dict[str, list[dict]]:
 
 
 def cost_minutes(runs: Path) -> dict[str, float]:
-    """run name -> training wall minutes (summed over resumes) from costs.tsv."""
+    """run name -> training wall minutes (summed over resumes) from costs.tsv (whose other
+    rows, such as transfer evaluations, name no step budget)."""
     costs: dict[str, float] = defaultdict(float)
     table = runs / "costs.tsv"
     if table.is_file():
         for line in table.read_text().splitlines():
-            run, _, seconds = line.split("\t")
-            costs[Path(run).name] += int(seconds) / 60
+            run, steps, seconds = line.split("\t")
+            if steps.isdigit():
+                costs[Path(run).name] += int(seconds) / 60
     return costs
 
 
