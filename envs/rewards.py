@@ -160,8 +160,12 @@ class Rewards:
     def _reward_object_held(self, s: StepQuantities) -> np.ndarray:
         return s.held_object.held.astype(np.float64)
 
+    # while held only: a dropped object lies wherever it fell, and its growing distance would
+    # swamp the walking terms (the summed reward is clipped at zero)
     def _reward_object_offset(self, s: StepQuantities) -> np.ndarray:
-        return s.held_object.offset**2
+        held = s.held_object
+        return np.where(held.held, held.offset**2, 0.0)
 
     def _reward_object_tilt(self, s: StepQuantities) -> np.ndarray:
-        return s.held_object.tilt**2
+        held = s.held_object
+        return np.where(held.held, held.tilt**2, 0.0)

@@ -118,3 +118,16 @@ def test_bad_object_configs_are_one_clear_error():
         make("humanoid_move_box", held_object={"held_position": [1.0, 0.0, 0.0]})
     with pytest.raises(ConfigError, match="need an env with a held_object"):
         make("humanoid_flat", rewards={"scales": {"object_held": 1.0}})
+
+
+def test_a_dropped_object_costs_only_its_holding_reward():
+    env = make("humanoid_move_box_flat", num_envs=2, seed=0, **ONE_THREAD)
+    env.reset(seed=0)
+    env.held_object.let_go(np.array([1]))
+    for _ in range(25):  # robot 1's box falls away from its held position
+        *_, info = env.step(standing_actions(env))
+    terms = info["reward_terms"]
+    assert info["object_offset"][1] > 0.2 and terms["object_offset"][1] == 0.0
+    assert terms["object_held"][1] == 0.0 and terms["object_held"][0] > 0.0
+    assert terms["object_offset"][0] < 0.0  # the held box's small offset still counts
+    env.close()
