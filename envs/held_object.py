@@ -286,9 +286,7 @@ class HeldObject:
         offset = np.linalg.norm(local - self._held_position, axis=1)
         released = self.held & (force > self.config.grip_force) & ~ignore
         if np.count_nonzero(released):
-            ids = np.flatnonzero(released)
-            self.held[ids] = False
-            self.sim.set_active(self.grips, ids, False)
+            self.let_go(np.flatnonzero(released))
         if self.config.spill_tilt is not None:
             self.spilled |= self.held & (tilt > self.config.spill_tilt)
         return ObjectQuantities(

@@ -42,7 +42,10 @@ from mademos.envs.terrain import Terrain
 from mademos.errors import ConfigError
 from mademos.robot import Robot
 
-ADDED_LATER = ("own_actions", "restart")  # EpisodeState fields older saved states lack (zeros then)
+ADDED_LATER = (
+    "own_actions",
+    "reset_next",
+)  # EpisodeState fields older saved states lack (zeros then)
 
 
 @dataclasses.dataclass
@@ -56,8 +59,8 @@ class EpisodeState:
         own_actions: [N, n] each motor's branch's own output in the last step, as the
             multi-agent view reported it (`last_action: own`).
         episode_step: [N] control steps since each robot's reset.
-        restart: [N] bool, in next-step autoreset mode: the episode ended in the last step,
-            so the next one resets the robot.
+        reset_next: [N] bool, in next-step autoreset mode: the episode ended in the last
+            step, so the next one resets the robot.
         origins: [N, 3] where each robot started its episode.
         obs: [N, D] the last observations.
     """
@@ -66,7 +69,7 @@ class EpisodeState:
     last_actions: np.ndarray
     own_actions: np.ndarray
     episode_step: np.ndarray
-    restart: np.ndarray
+    reset_next: np.ndarray
     origins: np.ndarray
     obs: np.ndarray
 
@@ -77,7 +80,7 @@ class EpisodeState:
             last_actions=np.zeros((num_envs, num_motors)),
             own_actions=np.zeros((num_envs, num_motors)),
             episode_step=np.zeros(num_envs, dtype=np.int64),
-            restart=np.zeros(num_envs, dtype=bool),
+            reset_next=np.zeros(num_envs, dtype=bool),
             origins=np.zeros((num_envs, 3)),
             obs=np.zeros((num_envs, obs_dim), dtype=np.float32),
         )
@@ -313,10 +316,10 @@ class LocomotionEnv(gym.vector.VectorEnv):
         fell = self._fallen(quantities)
         terminated = fell & ~diverged
         truncated = (episode.episode_step >= self.max_episode_steps) | diverged
-        restart = episode.restart.copy()  # next-step autoreset: ended last step, reset now
-        if self._next_step:
-            terminated &= ~restart
-            truncated &= ~restart
+        if self._next_step:  # robots whose episode ended last step start a new one now
+            starting = episode.reset_next.copy()
+            terminated &= ~starting
+            truncated &= ~starting
         done = terminated | truncated
         info = StepInfo(
             reward_terms=terms,
@@ -349,15 +352,13 @@ class LocomotionEnv(gym.vector.VectorEnv):
                 commanded = self.commands.values[ids, 0] * self.config.episode_length_s
                 self.curriculum.update(ids, self._walked(ids), commanded)
             if not self._next_step:
-                self.reset_robots(ids)
-                obs[ids] = self._observe(ids=ids)
+                self.restart(ids)
         if self._next_step:
-            if np.count_nonzero(restart):  # their actions are ignored: a new episode starts
-                ids = np.flatnonzero(restart)
-                self.reset_robots(ids)
-                obs[ids] = self._observe(ids=ids)
+            if np.count_nonzero(starting):  # their actions are ignored: a new episode starts
+                ids = np.flatnonzero(starting)
+                self.restart(ids)
                 reward[ids] = 0.0
-            episode.restart[:] = done
+            episode.reset_next[:] = done
         if self.curriculum is not None:
             info["terrain_level"] = self.curriculum.levels.astype(np.float64)
         return obs.copy(), reward, terminated, truncated, info
@@ -434,13 +435,12 @@ class LocomotionEnv(gym.vector.VectorEnv):
             )
         self.curriculum.levels[:] = level
 
-    def restart(self, ids: np.ndarray) -> np.ndarray:
-        """Starts a new episode for robots `ids` [K] now (a caller's partial reset, as TorchRL
-        asks for finished robots); returns their observations [K, D]."""
+    def restart(self, ids: np.ndarray) -> None:
+        """Starts a new episode for robots `ids` [K] now, their observations in `episode.obs`
+        (the autoreset's resets, and a caller's partial reset as TorchRL asks for)."""
         ids = np.asarray(ids, dtype=np.int64)
         self.reset_robots(ids)
         self.episode.obs[ids] = self._observe(ids=ids)
-        return self.episode.obs[ids].copy()
 
     def reset_robots(self, ids: np.ndarray) -> None:
         """Puts robots `ids` [K] back at the start of an episode: on their tile, standing,
@@ -471,7 +471,7 @@ class LocomotionEnv(gym.vector.VectorEnv):
         self.episode.last_actions[ids] = 0.0
         self.episode.own_actions[ids] = 0.0
         self.episode.episode_step[ids] = 0
-        self.episode.restart[ids] = False
+        self.episode.reset_next[ids] = False
         self.commands.reset(ids, self.rng)
 
     # -- per-step quantities -----------------------------------------------------------------
