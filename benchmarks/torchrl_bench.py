@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import time
 import warnings
+from typing import Any
 
 import numpy as np
 import torch
@@ -46,6 +47,21 @@ def torchrl_rate(env_name: str, robots: int, steps: int) -> float:
     return robots * steps / elapsed
 
 
+def mamujoco_ant() -> Any:
+    """MaMuJoCo's Ant 4x2 with its step infos dropped: TorchRL's PettingZooWrapper (0.11 and
+    0.15) fails on them (`'NoneType' object does not support item assignment`), and without
+    them the wrapper does strictly less work, so the rate is an upper bound."""
+    from gymnasium_robotics import mamujoco_v1
+    from pettingzoo.utils import BaseParallelWrapper
+
+    class WithoutInfos(BaseParallelWrapper):
+        def step(self, actions):
+            obs, rewards, terminations, truncations, _ = super().step(actions)
+            return obs, rewards, terminations, truncations, {a: {} for a in obs}
+
+    return WithoutInfos(mamujoco_v1.parallel_env("Ant", "4x2"))
+
+
 def pettingzoo_wrapper_rate(env_name: str, steps: int) -> float:
     """TorchRL's PettingZooWrapper over one robot: ours (`parallel_env`), or MaMuJoCo's Ant 4x2
     for `env_name="mamujoco"` (Gymnasium-Robotics)."""
@@ -53,12 +69,7 @@ def pettingzoo_wrapper_rate(env_name: str, steps: int) -> float:
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        if env_name == "mamujoco":
-            from gymnasium_robotics import mamujoco_v1
-
-            single = mamujoco_v1.parallel_env("Ant", "4x2")
-        else:
-            single = parallel_env(env_name, seed=0)
+        single = mamujoco_ant() if env_name == "mamujoco" else parallel_env(env_name, seed=0)
         env = PettingZooWrapper(env=single, categorical_actions=False, seed=0)
         env.rollout(2)
         start = time.perf_counter()
@@ -82,9 +93,6 @@ def main() -> None:
         ant = pettingzoo_wrapper_rate("mamujoco", args.steps * 10)
     except ImportError:
         ant = float("nan")  # Gymnasium-Robotics is not installed
-    except TypeError as err:  # TorchRL 0.15's wrapper fails on MaMuJoCo's step infos
-        print(f"PettingZooWrapper over MaMuJoCo Ant 4x2 fails: {err}")
-        ant = float("nan")
     print(f"{args.env}, random actions, resets included\n")
     print("| env | robots | robot-steps/s | of the batched env |")
     print("|---|---|---|---|")
@@ -92,7 +100,7 @@ def main() -> None:
     print(f"| `TorchRLEnv` | {args.robots} | {wrapped:,.0f} | {wrapped / batched:.2f} |")
     share = single / batched
     print(f"| TorchRL `PettingZooWrapper` over `parallel_env` | 1 | {single:,.0f} | {share:.3f} |")
-    print(f"| TorchRL `PettingZooWrapper` over MaMuJoCo Ant 4x2 | 1 | {ant:,.0f} | - |")
+    print(f"| TorchRL `PettingZooWrapper` over MaMuJoCo Ant 4x2, no infos | 1 | {ant:,.0f} | - |")
     print(
         f"\n`TorchRLEnv` against the wrapper over ours: {wrapped / single:.0f}x; over MaMuJoCo: "
         f"{wrapped / ant:.0f}x"

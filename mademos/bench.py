@@ -10,6 +10,7 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
+from typing import Any
 
 import numpy as np
 
@@ -84,11 +85,16 @@ def bench_env(
 
 
 def bench_parallel_env(name: str, seconds: float = 3.0, seed: int = 0) -> float:
-    """Steps per second of the single-robot PettingZoo env, random actions (pre-sampled, so
-    sampling is not timed), resetting when the episode ends."""
+    """Steps per second of the single-robot PettingZoo env, as `parallel_steps_per_s`."""
     from mademos.envs import parallel_env
 
-    env = parallel_env(name, seed=seed)
+    return parallel_steps_per_s(parallel_env(name, seed=seed), seconds, seed)
+
+
+def parallel_steps_per_s(env: Any, seconds: float = 3.0, seed: int = 0) -> float:
+    """Steps per second of any PettingZoo parallel env (closed afterwards), random actions
+    (normal, std 0.3, pre-sampled so that sampling is not timed), resetting when the agents
+    leave."""
     try:
         env.reset(seed=seed)
         rng = np.random.default_rng(seed)

@@ -1,14 +1,16 @@
 """The batched multi-agent env as a TorchRL `EnvBase` (the `[interop]` extra): batch size [N],
-one group per branch agent (as TorchRL's multi-agent envs such as VMAS lay them out), the
-shared reward per group, and the privileged `state` for centralized critics.
+one group per branch agent with its agent dimension (as TorchRL's multi-agent envs such as
+VMAS and its PettingZoo wrapper lay groups out, so BenchMARL's models take it), the shared
+reward per group, and the privileged `state` for centralized critics.
 
     env = TorchRLEnv("humanoid_terrain", num_envs=1024)
-    rollout = env.rollout(100)   # rollout["left_leg", "observation"]: [1024, 100, d]
+    rollout = env.rollout(100)   # rollout["left_leg", "observation"]: [1024, 100, 1, d]
 
-Keys: (agent, "observation") [N, d_i], (agent, "action") [N, m_i] within the action bounds,
-(agent, "reward") [N, 1], "state" [N, S]; "done", "terminated", "truncated" [N, 1]. A finished
-robot keeps its last observation until TorchRL resets it (`_reset` with a mask); the batched
-env runs in next-step autoreset mode underneath and restarts exactly the robots asked for.
+Keys: (agent, "observation") [N, 1, d_i], (agent, "action") [N, 1, m_i] within the action
+bounds, (agent, "reward") [N, 1, 1], "state" [N, S]; "done", "terminated", "truncated"
+[N, 1]. A finished robot keeps its last observation until TorchRL resets it (`_reset` with a
+mask); the batched env runs in next-step autoreset mode underneath and restarts exactly the
+robots asked for.
 """
 
 from __future__ import annotations
@@ -59,16 +61,16 @@ class TorchRLEnv(EnvBase):
         for agent in self.agents:
             d = self.env.observation_space(agent).shape[0]
             space = self.env.action_space(agent)
-            observation[agent] = Composite(observation=Unbounded(shape=(n, d)), shape=(n,))
+            group = (n, 1)
+            observation[agent] = Composite(observation=Unbounded(shape=(*group, d)), shape=group)
+            bounds = [
+                torch.as_tensor(np.broadcast_to(b, (*group, *space.shape)).copy())
+                for b in (space.low, space.high)
+            ]
             action[agent] = Composite(
-                action=Bounded(
-                    low=torch.as_tensor(np.broadcast_to(space.low, (n, *space.shape)).copy()),
-                    high=torch.as_tensor(np.broadcast_to(space.high, (n, *space.shape)).copy()),
-                    shape=(n, *space.shape),
-                ),
-                shape=(n,),
+                action=Bounded(*bounds, shape=(*group, *space.shape)), shape=group
             )
-            reward[agent] = Composite(reward=Unbounded(shape=(n, 1)), shape=(n,))
+            reward[agent] = Composite(reward=Unbounded(shape=(*group, 1)), shape=group)
         state = Unbounded(shape=(n, self.env.env.state_dim))
         self.observation_spec = Composite(**observation, state=state, shape=(n,))
         self.action_spec = Composite(**action, shape=(n,))
@@ -81,7 +83,8 @@ class TorchRLEnv(EnvBase):
     def _observations(self, obs: dict[str, np.ndarray]) -> dict[str, Any]:
         out: dict[str, Any] = {
             agent: TensorDict(
-                {"observation": torch.as_tensor(obs[agent])}, batch_size=[self.num_envs]
+                {"observation": torch.as_tensor(obs[agent]).unsqueeze(1)},
+                batch_size=[self.num_envs, 1],
             )
             for agent in self.agents
         }
@@ -110,12 +113,14 @@ class TorchRLEnv(EnvBase):
         )
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
-        actions = {a: tensordict.get((a, "action")).double().numpy() for a in self.agents}
+        actions = {
+            a: tensordict.get((a, "action")).squeeze(1).double().numpy() for a in self.agents
+        }
         obs, rewards, terminations, truncations, _ = self.env.step(actions)
         first = self.agents[0]
         terminated = torch.as_tensor(terminations[first]).reshape(-1, 1)
         truncated = torch.as_tensor(truncations[first]).reshape(-1, 1)
-        reward = torch.as_tensor(rewards[first], dtype=torch.float32).reshape(-1, 1)
+        reward = torch.as_tensor(rewards[first], dtype=torch.float32).reshape(-1, 1, 1)
         out = self._observations(obs)
         for agent in self.agents:
             out[agent]["reward"] = reward.clone()

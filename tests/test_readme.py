@@ -67,4 +67,4 @@ def test_the_readme_example_of_other_tools_runs():
     namespace: dict = {}
     exec(python_blocks()[3], namespace)
     assert namespace["obs"].shape == (8, 14)
-    assert namespace["rollout"]["left_leg", "observation"].shape == (256, 10, 20)
+    assert namespace["rollout"]["left_leg", "observation"].shape == (256, 10, 1, 20)

@@ -22,8 +22,8 @@ def test_specs_pass_torchrls_check_and_a_rollout_runs_through_episode_ends(mode,
     check_env_specs(env)
     rollout = env.rollout(25, break_when_any_done=False)  # two 10-step episodes per robot
     assert rollout.batch_size == (4, 25)
-    assert rollout["left_leg", "observation"].shape == (4, 25, 20)
-    assert rollout["left_leg", "action"].shape == (4, 25, leg_action)
+    assert rollout["left_leg", "observation"].shape == (4, 25, 1, 20)
+    assert rollout["left_leg", "action"].shape == (4, 25, 1, leg_action)
     assert rollout["state"].shape == (4, 25, env.env.env.state_dim)
     assert int(rollout["next", "done"].sum()) == 8
     rewards = [rollout["next", agent, "reward"] for agent in BRANCHES]
