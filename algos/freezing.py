@@ -9,6 +9,7 @@ alone would move them), so the frozen entries are written back after every step.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import torch
@@ -79,9 +80,15 @@ class FrozenBranches:
 
 
 @torch.no_grad()
-def reinitialize(actor: BranchActor, fresh: BranchActor, agents: Sequence[str]) -> None:
-    """Gives `agents` the policies of a freshly initialized actor `fresh` of the same shape."""
+def reinitialize(
+    actor: BranchActor, fresh: BranchActor, agents: Sequence[str], std: float | None = None
+) -> None:
+    """Gives `agents` the policies of a freshly initialized actor `fresh` of the same shape,
+    their motors' action std set to `std` (None: the fresh actor's)."""
     for (tensor, where), (new, _) in zip(
         branch_entries(actor, agents), branch_entries(fresh, agents), strict=True
     ):
         tensor[where] = new[where]
+    if std is not None:
+        for agent in agents:
+            actor.log_std[actor.branch_motor_lists[actor.agents.index(agent)]] = math.log(std)

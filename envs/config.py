@@ -30,7 +30,8 @@ class SimConfig(BuilderConfig):
 
 @dataclass
 class ControlConfig:
-    """Actions are offsets from the standing pose: target = default + action_scale * action.
+    """Actions are offsets from the standing pose (with the holding arms in their grasp
+    posture in a held-object task): target = action_offset + action_scale * action.
 
     Attributes:
         action_scale: radians (or metres) per unit of action.

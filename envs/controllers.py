@@ -3,7 +3,7 @@
 A branch controller has the per-agent interface of the multi-agent view in local action mode:
 the observations of the agents it drives ({agent: [N, d_i]}, or {agent: [d_i]} for one robot)
 in, each agent's actions on its own branch's motors ({agent: [N, m_i]} or [m_i]) out, in
-action units (target = default + action_scale * action). `mademos.transfer.compose` puts
+action units (target = env.action_offset + action_scale * action). `mademos.transfer.compose` puts
 controllers and learned branch policies together.
 """
 
@@ -58,7 +58,7 @@ class PostureController:
             index = robot.motor_indices(agent)
             motors = zip(robot.branches[agent], index, strict=True)
             target = np.array([angles.get(m, env.default_pose[i]) for m, i in motors])
-            self.actions[agent] = (target - env.default_pose[index]) / scale
+            self.actions[agent] = (target - env.action_offset[index]) / scale
 
     def __call__(self, obs: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
         """{agent: [N, d_i] or [d_i]} -> {agent: [N, m_i] or [m_i]} for the driven agents."""

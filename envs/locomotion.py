@@ -107,8 +107,12 @@ class LocomotionEnv(gym.vector.VectorEnv):
         dt: control period [s].
         layout: `ObservationLayout` (global and per-branch observation indices).
         state_dim: size of the privileged state.
+        default_pose: [n] the standing pose; observed joint positions are relative to it.
+        action_offset: [n] the PD targets of a zero action (target = action_offset +
+            action_scale * action): the standing pose, with the holding arms in their grasp
+            posture in a held-object task.
         single_observation_space, single_action_space: one robot's spaces; action bounds are
-            per motor: the joint range around the standing pose, in action units.
+            per motor: the joint range around `action_offset`, in action units.
         observation_space, action_space: the batched spaces.
         reward_names: names of the computed reward terms (keys of info["reward_terms"]).
         render_mode: None or `rgb_array` (`render()` gives one frame per robot).
@@ -165,6 +169,10 @@ class LocomotionEnv(gym.vector.VectorEnv):
         self.start_pose = self.default_pose.copy()
         for motor, angle in self.posture.items():
             self.start_pose[self.robot.motors.index(motor)] = angle
+        # A zero action holds the pose an episode starts in, so that a new policy for the
+        # holding arms (fine-tuning with them re-initialized) keeps the grasp from its first
+        # step; observations stay relative to the standing pose, as the walking env's are.
+        self.action_offset = self.start_pose
         self.sim = BatchedSim(
             self.model,
             num_envs,
@@ -249,8 +257,9 @@ class LocomotionEnv(gym.vector.VectorEnv):
 
     def _make_spaces(self) -> None:
         scale = self.config.control.action_scale
-        low = np.where(np.isfinite(self.lower), (self.lower - self.default_pose) / scale, -np.inf)
-        high = np.where(np.isfinite(self.upper), (self.upper - self.default_pose) / scale, np.inf)
+        offset = self.action_offset
+        low = np.where(np.isfinite(self.lower), (self.lower - offset) / scale, -np.inf)
+        high = np.where(np.isfinite(self.upper), (self.upper - offset) / scale, np.inf)
         self.action_low, self.action_high = low, high
         self.single_action_space = gym.spaces.Box(low.astype(np.float32), high.astype(np.float32))
         self.single_observation_space = gym.spaces.Box(
@@ -301,7 +310,7 @@ class LocomotionEnv(gym.vector.VectorEnv):
         episode = self.episode
         episode.last_actions[:] = episode.actions
         np.minimum(np.maximum(actions, self.action_low), self.action_high, out=episode.actions)
-        targets = self.default_pose + self.config.control.action_scale * episode.actions
+        targets = self.action_offset + self.config.control.action_scale * episode.actions
         if self.held_object is not None:
             self.held_object.before_step()
         diverged = self.sim.step(self.malfunctions.held_targets(targets))

@@ -496,6 +496,7 @@ def run_flags(args: argparse.Namespace) -> dict:
         "init.checkpoint": getattr(args, "init_checkpoint", None),
         "init.freeze": getattr(args, "freeze", None),
         "init.reinit": getattr(args, "reinit", None),
+        "init.reinit_std": getattr(args, "reinit_std", None),
     }
     if args.urdf is not None:
         flags["env.robot"] = str(Path(args.urdf).resolve())
@@ -622,6 +623,13 @@ def build_parser() -> argparse.ArgumentParser:
         type=name_list(None),
         metavar="BRANCH[,BRANCH...]",
         help="branches of the --init-from policy that start afresh",
+    )
+    train.add_argument(
+        "--reinit-std",
+        type=float,
+        metavar="X",
+        help="the --reinit branches' action std at the start (default: ppo.init_std); small "
+        "for arms that hold an object",
     )
     train.set_defaults(run=train_command)
 

@@ -38,4 +38,4 @@ def start_from(actor_critic: ActorCritic, config: TrainConfig) -> None:
     with checkpoint.reading(path):
         actor_critic.load_state_dict(payload["policy"])
     if fresh is not None:
-        reinitialize(actor, fresh, init.reinit)
+        reinitialize(actor, fresh, init.reinit, init.reinit_std)

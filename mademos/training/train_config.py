@@ -141,16 +141,23 @@ class InitConfig:
         freeze: branches whose policies do not change (their networks, their motors' std,
             their DEMOS mask rows and the statistics of the observations they read).
         reinit: branches whose policies start afresh.
+        reinit_std: the action std of the re-initialized branches' motors at the start; None:
+            the policy's initial std (`ppo.init_std`). Exploration noise that large breaks a
+            grip at once (holding the box, arm noise of std 0.2 drops most boxes within 2 s,
+            0.5 within 3 steps), so a new arm policy for a held object starts from a small one.
     """
 
     from_run: str | None = None
     checkpoint: str = "last"
     freeze: list[str] = field(default_factory=list)
     reinit: list[str] = field(default_factory=list)
+    reinit_std: float | None = None
 
     def __post_init__(self):
         if (self.freeze or self.reinit) and self.from_run is None:
             raise ValueError("init.freeze and init.reinit need init.from_run")
+        if self.reinit_std is not None and (not self.reinit or self.reinit_std <= 0):
+            raise ValueError("init.reinit_std must be positive and needs init.reinit")
         both = sorted(set(self.freeze) & set(self.reinit))
         if both:
             raise ValueError(f"a branch cannot be both frozen and reinitialized: {both}")

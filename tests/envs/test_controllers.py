@@ -36,8 +36,9 @@ def test_the_cup_controller_drives_the_left_arm_only_at_the_grasp_posture(env):
     assert controller.agents == ("left_arm",) and controller.name == "pi_cup"
     action = controller({"left_arm": np.zeros(5)})["left_arm"]
     index = env.robot.motor_indices("left_arm")
-    targets = env.default_pose[index] + env.config.control.action_scale * action
+    targets = env.action_offset[index] + env.config.control.action_scale * action
     assert targets == pytest.approx([env.posture[m] for m in env.robot.branches["left_arm"]])
+    assert action == pytest.approx(0.0)  # a zero action already holds the grasp
 
 
 def test_bad_controllers_are_one_clear_error(env):

@@ -64,6 +64,30 @@ def test_the_object_starts_in_the_hands_with_the_arms_in_the_grasp_posture():
     env.close()
 
 
+def test_a_zero_action_holds_the_grasp_and_observations_stay_relative_to_standing():
+    env = make(
+        "humanoid_move_box_flat",
+        num_envs=2,
+        seed=0,
+        commands={"forward_velocity": 0.0},
+        **ONE_THREAD,
+    )
+    walking = make("humanoid_flat", num_envs=1, **ONE_THREAD)
+    arms = [env.robot.motors.index(m) for m in env.posture]
+    legs = [i for i in range(env.robot.num_motors) if i not in arms]
+    assert env.action_offset[arms] == pytest.approx(list(env.posture.values()))
+    assert env.action_offset[legs] == pytest.approx(walking.action_offset[legs])
+    assert env.action_low[legs] == pytest.approx(walking.action_low[legs])
+    env.reset(seed=0)
+    for _ in range(round(1.0 / env.dt)):
+        obs, _, terminated, _, info = env.step(np.zeros(env.action_space.shape))
+    assert info["object_held"].all() and not terminated.any()
+    q, _ = env.kinematics.joints()
+    assert obs[:, env.layout.slices["joint_pos"]] == pytest.approx(q - env.default_pose, abs=1e-5)
+    env.close()
+    walking.close()
+
+
 def test_a_hand_forced_away_drops_the_object_and_it_falls():
     env = make("humanoid_move_box_flat", num_envs=2, seed=0, **ONE_THREAD)
     env.reset(seed=0)

@@ -16,13 +16,17 @@ from tests.conftest import FLOAT32
 LEGS, ARMS = ["left_leg", "right_leg"], ["left_arm", "right_arm"]
 
 
-def fine_tuned(source, tmp_path, **init):
+def tuning(source, tmp_path, **init) -> Trainer:
     flags = {"runner.num_envs": 16, "runner.total_steps": 16 * 24 * 2, "runner.progress": False}
     assignments = {**FLOAT32, "init.from_run": str(source), **init}
     config = train_config.resolve(
         "demos", "humanoid_move_box_flat", flags=flags, assignments=assignments
     )
-    trainer = Trainer(config, tmp_path / "tuned")
+    return Trainer(config, tmp_path / "tuned")
+
+
+def fine_tuned(source, tmp_path, **init):
+    trainer = tuning(source, tmp_path, **init)
     trainer.train()
     trainer.close()
     return load_run(tmp_path / "tuned")
@@ -61,10 +65,26 @@ def test_without_freezing_every_branch_trains_on_from_the_source(finished_run, t
     assert any(not torch.equal(before, after) for before, after in pairs)
 
 
+def test_reinitialized_branches_start_from_the_std_asked_for(finished_run, tmp_path):
+    source_dir = finished_run("demos", "humanoid_flat")
+    source_std = load_run(source_dir).actor_critic.actor.log_std.detach().exp()
+    trainer = tuning(source_dir, tmp_path, **{"init.reinit": ARMS, "init.reinit_std": 0.1})
+    actor = trainer.actor_critic.actor
+    arms = torch.zeros(actor.num_motors, dtype=torch.bool)
+    for agent in ARMS:
+        arms[actor.branch_motor_lists[actor.agents.index(agent)]] = True
+    std = actor.log_std.detach().exp()
+    assert std[arms].tolist() == pytest.approx([0.1] * int(arms.sum()))
+    assert torch.equal(std[~arms], source_std[~arms])
+    trainer.close()
+
+
 @pytest.mark.parametrize(
     ("algo", "extra", "message"),
     [
         ("demos", ["--freeze", "left_wing"], "unknown branches left_wing"),
+        ("demos", ["--reinit-std", "0.1"], "needs init.reinit"),
+        ("demos", ["--reinit", "left_arm", "--reinit-std", "0"], "must be positive"),
         ("ppo", ["--freeze", "left_leg"], "only branch policies"),
         ("mappo", [], "is a demos run; this run trains mappo"),
     ],
