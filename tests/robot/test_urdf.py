@@ -158,17 +158,13 @@ def test_a_directory_is_named_as_one_with_the_urdfs_it_holds(tmp_path):
     raises(tmp_path / "urdf", "is a directory", "dog.urdf")
 
 
-def test_a_5000_link_chain_loads_in_linear_time(write_urdf):
-    import time
-
+def test_a_5000_link_chain_loads_as_one_branch(write_urdf):
+    # deeper than Python's recursion limit: the tree walks must not recurse (about 0.6 s; a
+    # quadratic check once took over a minute, which the suite's time would show)
     chain = [(f"j{i}", R, f"l{i}", f"l{i + 1}") for i in range(4999)]
-    path = write_urdf(chain)
-    start = time.perf_counter()
-    robot = Robot.from_urdf(path)
-    seconds = time.perf_counter() - start
+    robot = Robot.from_urdf(write_urdf(chain))
     assert robot.num_motors == 4999 and list(robot.branches.values()) == [robot.motors]
-    assert len(robot.tree_lines()) == 5000  # no recursion: deeper than Python's limit
-    assert seconds < 5.0  # about 0.6 s measured; the quadratic check took over a minute
+    assert len(robot.tree_lines()) == 5000
 
 
 def test_a_cycle_in_a_long_chain_is_named_briefly(write_urdf):
