@@ -13,6 +13,7 @@ deterministic evaluation of the last and the decoupled checkpoint (64 robots, on
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 from collections import defaultdict
 from pathlib import Path
@@ -40,15 +41,16 @@ def read_runs(runs: Path) -> dict[str, list[dict]]:
 
 
 def cost_minutes(runs: Path) -> dict[str, float]:
-    """run name -> training wall minutes (summed over resumes) from costs.tsv (whose other
-    rows, such as transfer evaluations, name no step budget)."""
-    costs: dict[str, float] = defaultdict(float)
-    table = runs / "costs.tsv"
-    if table.is_file():
-        for line in table.read_text().splitlines():
-            run, steps, seconds = line.split("\t")
-            if steps.isdigit():
-                costs[Path(run).name] += int(seconds) / 60
+    """run name -> training minutes: collecting and updating summed over its iterations
+    (metrics.csv), so that resumes count once and start-up and checkpoints do not. Runs that
+    shared the cores with other work read longer than they would alone."""
+    costs: dict[str, float] = {}
+    for metrics in runs.glob("*-demos-s*/metrics.csv"):
+        with metrics.open() as f:
+            rows = list(csv.DictReader(f))
+        costs[metrics.parent.name] = (
+            sum(float(r["collect_s"]) + float(r["update_s"]) for r in rows) / 60
+        )
     return costs
 
 
