@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import csv
 from collections import defaultdict
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -17,6 +17,7 @@ import numpy as np
 
 from mademos.errors import MademosError
 from mademos.run import evaluate, load_run
+from mademos.training.atomic import atomic_open
 from mademos.training.run_dir import DECOUPLED, RunDir
 
 MEASURES = ("episode_return", "forward_velocity", "survival_rate")
@@ -50,31 +51,79 @@ def sweep(
     seed: int = 1,
 ) -> list[dict[str, Any]]:
     """Evaluates every policy of `run_dirs` with `malfunction` (kind, motors or branch) at each
-    level; writes OUT/robustness.csv and OUT/robustness.png and returns the rows."""
+    level; writes OUT/robustness.csv and OUT/robustness.png and returns the rows.
+
+    The CSV is rewritten (atomically) after each evaluation, and a sweep into an OUT that holds
+    the same sweep's rows evaluates only the (policy, level) pairs it lacks, so a killed sweep
+    goes on where it stopped and adding runs or levels reuses what is measured (a run trained
+    further since is measured again)."""
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    setting = {
+        "kind": malfunction["kind"],
+        "broken": malfunction.get("branch") or ",".join(malfunction.get("motors", [])),
+        "num_envs": num_envs,
+        "episodes": episodes,
+        "eval_seed": seed,
+    }
+    measured = previous_rows(out / "robustness.csv", setting)
     rows = []
     for label, path, checkpoint in policies_of(run_dirs):
         run = load_run(path, checkpoint)
-        for level in levels:
-            broken = {**malfunction, "level": float(level)}
-            measured = evaluate(run, num_envs, seed=seed, episodes=episodes, malfunctions=[broken])
-            rows.append(
-                {
+        for level in map(float, levels):
+            key = (label, path.name, int(run.checkpoint["env_steps"]), level)
+            if key not in measured:
+                broken = {**malfunction, "level": level}
+                report = evaluate(
+                    run, num_envs, seed=seed, episodes=episodes, malfunctions=[broken]
+                )
+                measured[key] = {
                     "label": label,
                     "run": path.name,
                     "seed": run.config.runner.seed,
                     "env_steps": run.checkpoint["env_steps"],
-                    "level": float(level),
-                    **measured,
+                    "level": level,
+                    **setting,
+                    **report,
                 }
+                write_rows(out / "robustness.csv", measured.values())
+            rows.append(measured[key])
+    write_rows(out / "robustness.csv", rows)
+    draw(rows, malfunction, out / "robustness.png")
+    return rows
+
+
+TEXT_COLUMNS = ("label", "run", "kind", "broken")
+
+
+def previous_rows(path: Path, setting: dict[str, Any]) -> dict[tuple[str, str, int, float], dict]:
+    """(label, run, env steps, level) -> row of the sweep already in `path`; refuses one of another
+    malfunction or evaluation setting, whose rows this sweep would otherwise overwrite."""
+    if not path.is_file():
+        return {}
+    with open(path, newline="") as handle:
+        rows = [
+            {k: v if k in TEXT_COLUMNS else float(v) for k, v in row.items()}
+            for row in csv.DictReader(handle)
+        ]
+    for row in rows:
+        if any(row.get(k) != (v if k in TEXT_COLUMNS else float(v)) for k, v in setting.items()):
+            raise MademosError(
+                f"{path} holds another sweep ({row.get('kind')} on {row.get('broken')}, "
+                f"{int(row.get('num_envs', 0))} robots x {int(row.get('episodes', 0))} episodes); "
+                "choose another --out"
             )
-    with open(out / "robustness.csv", "w", newline="") as handle:
+    for row in rows:
+        for count in ("seed", "env_steps", "num_envs", "episodes", "eval_seed"):
+            row[count] = int(row[count])
+    return {(row["label"], row["run"], row["env_steps"], row["level"]): row for row in rows}
+
+
+def write_rows(path: Path, rows: Iterable[dict[str, Any]]) -> None:
+    rows = list(rows)
+    with atomic_open(path, newline="") as handle:
         writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
-    draw(rows, malfunction, out / "robustness.png")
-    return rows
 
 
 def by_label(rows: Sequence[dict[str, Any]], measure: str) -> dict[str, dict[float, list[float]]]:

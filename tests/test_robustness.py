@@ -60,3 +60,34 @@ def test_runs_of_different_envs_are_refused(finished_run, tmp_path, capsys):
     options = ["--motor", "FL_calf_joint", "--levels", "0.1", "--out", str(tmp_path / "o")]
     assert main([*args, *options]) == 2
     assert "compares runs of one env" in capsys.readouterr().err
+
+
+def test_a_sweep_into_its_own_out_evaluates_only_what_it_lacks(finished_run, tmp_path, monkeypatch):
+    from mademos import robustness
+
+    calls = []
+    real = robustness.evaluate
+
+    def counted(run, num_envs, **options):
+        calls.append(options["malfunctions"][0]["level"])
+        return real(run, num_envs, **options)
+
+    monkeypatch.setattr(robustness, "evaluate", counted)
+    broken = {"kind": "noise", "motors": ["FL_calf_joint"], "branch": None}
+    run, out = [finished_run("ppo")], tmp_path / "out"
+    first = robustness.sweep(run, broken, [0.0, 0.5], out, num_envs=2)
+    again = robustness.sweep(run, broken, [0.0, 0.5, 1.0], out, num_envs=2)
+    assert calls == [0.0, 0.5, 1.0]
+    assert again[:2] == first
+    with open(out / "robustness.csv", newline="") as handle:
+        assert [float(r["level"]) for r in csv.DictReader(handle)] == [0.0, 0.5, 1.0]
+
+
+def test_a_sweep_of_another_malfunction_into_the_same_out_is_refused(finished_run, tmp_path):
+    from mademos.errors import MademosError
+    from mademos.robustness import sweep
+
+    noise = {"kind": "noise", "motors": ["FL_calf_joint"], "branch": None}
+    sweep([finished_run("ppo")], noise, [0.5], tmp_path, num_envs=2)
+    with pytest.raises(MademosError, match=r"holds another sweep \(noise on FL_calf_joint"):
+        sweep([finished_run("ppo")], {**noise, "kind": "stuck"}, [0.5], tmp_path, num_envs=2)
