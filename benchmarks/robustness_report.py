@@ -1,0 +1,120 @@
+"""Summarizes `mademos robustness` sweeps as docs/RESULTS.md's robustness tables and one figure
+(the paper's robustness figure: one panel per broken motor and malfunction).
+
+    python benchmarks/robustness_report.py SWEEP_DIR [SWEEP_DIR ...] [--figure FILE]
+
+Each SWEEP_DIR holds a robustness.csv. A policy's return at each level is given relative to
+its own unbroken return: the level-0 row of the noise sweep of the same motor (noise of std 0
+is no malfunction), found in a SWEEP_DIR whose name differs only in `noise` for `stuck`. The
+tables give the mean over the runs' seeds and, in brackets, their min and max; the survival
+rate (robots upright at the episode's end) likewise.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+
+def read_sweep(path: Path) -> list[dict]:
+    with open(path / "robustness.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    for row in rows:
+        for key in ("level", "episode_return", "survival_rate", "forward_velocity"):
+            row[key] = float(row[key])
+    return rows
+
+
+def unbroken_returns(path: Path) -> dict[tuple[str, str], float]:
+    """(label, run) -> the return without malfunction, from the noise sweep's level 0."""
+    noise = path.with_name(path.name.replace("-stuck-", "-noise-"))
+    if not (noise / "robustness.csv").is_file():
+        return {}
+    rows = read_sweep(noise)
+    return {(r["label"], r["run"]): r["episode_return"] for r in rows if r["level"] == 0.0}
+
+
+def relative_table(path: Path) -> tuple[list[float], dict[str, dict[float, dict[str, list]]]]:
+    """The sweep's levels and label -> level -> {relative return, survival} over its runs."""
+    rows, unbroken = read_sweep(path), unbroken_returns(path)
+    table: dict[str, dict[float, dict[str, list]]] = defaultdict(
+        lambda: defaultdict(lambda: defaultdict(list))
+    )
+    for row in rows:
+        base = unbroken.get((row["label"], row["run"]))
+        if base:
+            table[row["label"]][row["level"]]["relative"].append(row["episode_return"] / base)
+        table[row["label"]][row["level"]]["survival"].append(row["survival_rate"])
+    return sorted({r["level"] for r in rows}), table
+
+
+def spread(values: list[float], percent: bool = True) -> str:
+    if not values:
+        return "-"
+    scale = 100 if percent else 1
+    v = np.asarray(values) * scale
+    return f"{v.mean():.0f} [{v.min():.0f}, {v.max():.0f}]" if len(v) > 1 else f"{v[0]:.0f}"
+
+
+def markdown(path: Path) -> str:
+    levels, table = relative_table(path)
+    seeds = {label: len(table[label][levels[0]]["survival"]) for label in table}
+    lines = [
+        f"`{path.name}`: return relative to the unbroken policy, % (survival, %)",
+        "",
+        "| policy (runs) | " + " | ".join(f"{level:g}" for level in levels) + " |",
+        "|---|" + "---|" * len(levels),
+    ]
+    for label in sorted(table):
+        cells = [
+            f"{spread(table[label][level]['relative'])} ({spread(table[label][level]['survival'])})"
+            for level in levels
+        ]
+        lines.append(f"| {label} ({seeds[label]}) | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def draw(paths: list[Path], figure_path: Path) -> None:
+    """One panel per sweep: relative return against level, mean over runs, min-max shaded."""
+    from matplotlib.figure import Figure
+
+    columns = min(len(paths), 4)
+    rows = -(-len(paths) // columns)
+    figure = Figure(figsize=(4 * columns, 3.3 * rows), layout="constrained")
+    axes = np.atleast_1d(figure.subplots(rows, columns, squeeze=False)).ravel()
+    for axis, path in zip(axes, paths, strict=False):
+        levels, table = relative_table(path)
+        for label in sorted(table):
+            values = [np.asarray(table[label][level]["relative"]) for level in levels]
+            if any(len(v) == 0 for v in values):
+                continue
+            axis.plot(levels, [v.mean() for v in values], marker="o", label=label)
+            axis.fill_between(
+                levels, [v.min() for v in values], [v.max() for v in values], alpha=0.15
+            )
+        axis.set(title=path.name, xlabel="level", ylabel="return / unbroken return")
+        axis.grid(alpha=0.3)
+        axis.legend(fontsize=7)
+    for axis in axes[len(paths) :]:
+        axis.set_visible(False)
+    figure.savefig(figure_path, dpi=110)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("sweeps", nargs="+", type=Path, help="directories with robustness.csv")
+    parser.add_argument("--figure", type=Path, help="the figure to write")
+    args = parser.parse_args()
+    for path in args.sweeps:
+        print(markdown(path), end="\n\n")
+    if args.figure:
+        draw(args.sweeps, args.figure)
+        print(f"written: {args.figure}")
+
+
+if __name__ == "__main__":
+    main()
