@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 import time
 import warnings
@@ -785,6 +786,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     robustness.add_argument("runs", nargs="+", help="run directories of one env")
     add_malfunction_arguments(robustness, sweep=True)
+    # Python < 3.13 takes `--levels -0.4,0,0.4` for an option, as the list is no plain number
+    robustness._negative_number_matcher = re.compile(r"^-\.?\d")
     robustness.add_argument(
         "--num-envs", type=positive_int, default=64, help="robots per evaluation"
     )

@@ -19,17 +19,17 @@ def test_a_sweep_writes_its_csv_and_plot_with_demos_removal_as_its_own_line(
     runs = [str(demos), str(finished_run("ppo"))]
     args = ["robustness", *runs, "--malfunction", "stuck", "--motor", "FL_calf_joint"]
     out = tmp_path / "out"
-    options = ["--levels", "0,0.3", "--num-envs", "2", "--out", str(out)]
+    options = ["--levels", "-0.3,0", "--num-envs", "2", "--out", str(out)]
     assert main([*args, *options]) == 0
     with open(out / "robustness.csv", newline="") as handle:
         rows = list(csv.DictReader(handle))
     assert [(r["label"], float(r["level"])) for r in rows] == [
+        ("demos", -0.3),
         ("demos", 0.0),
-        ("demos", 0.3),
+        ("demos(removal)", -0.3),
         ("demos(removal)", 0.0),
-        ("demos(removal)", 0.3),
+        ("ppo", -0.3),
         ("ppo", 0.0),
-        ("ppo", 0.3),
     ]
     assert all(float(r["survival_rate"]) >= 0 for r in rows)
     assert (out / "robustness.png").stat().st_size > 0
