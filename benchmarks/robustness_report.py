@@ -6,8 +6,9 @@
 Each SWEEP_DIR holds a robustness.csv. A policy's return at each level is given relative to
 its own unbroken return: the level-0 row of the noise sweep of the same motor (noise of std 0
 is no malfunction), found in a SWEEP_DIR whose name differs only in `noise` for `stuck`. The
-tables give the mean over the runs' seeds and, in brackets, their min and max; the survival
-rate (robots upright at the episode's end) likewise.
+tables give the mean over the runs' seeds and, in brackets, their min and max, then the mean
+forward velocity relative to the unbroken policy's and the survival rate (robots upright at the
+episode's end).
 """
 
 from __future__ import annotations
@@ -29,63 +30,70 @@ def read_sweep(path: Path) -> list[dict]:
     return rows
 
 
-def unbroken_returns(path: Path) -> dict[tuple[str, str], float]:
-    """(label, run) -> the return without malfunction, from the noise sweep's level 0."""
+def unbroken(path: Path) -> dict[tuple[str, str], dict]:
+    """(label, run) -> the row without malfunction: the noise sweep's level 0."""
     noise = path.with_name(path.name.replace("-stuck-", "-noise-"))
     if not (noise / "robustness.csv").is_file():
         return {}
-    rows = read_sweep(noise)
-    return {(r["label"], r["run"]): r["episode_return"] for r in rows if r["level"] == 0.0}
+    return {(r["label"], r["run"]): r for r in read_sweep(noise) if r["level"] == 0.0}
 
 
 def relative_table(path: Path) -> tuple[list[float], dict[str, dict[float, dict[str, list]]]]:
-    """The sweep's levels and label -> level -> {relative return, survival} over its runs."""
-    rows, unbroken = read_sweep(path), unbroken_returns(path)
+    """The sweep's levels and label -> level -> {relative return and velocity, survival} over
+    its runs."""
+    rows, bases = read_sweep(path), unbroken(path)
     table: dict[str, dict[float, dict[str, list]]] = defaultdict(
         lambda: defaultdict(lambda: defaultdict(list))
     )
     for row in rows:
-        base = unbroken.get((row["label"], row["run"]))
-        if base:
-            table[row["label"]][row["level"]]["relative"].append(row["episode_return"] / base)
-        table[row["label"]][row["level"]]["survival"].append(row["survival_rate"])
+        cell = table[row["label"]][row["level"]]
+        if base := bases.get((row["label"], row["run"])):
+            cell["relative"].append(row["episode_return"] / base["episode_return"])
+            cell["velocity"].append(row["forward_velocity"] / base["forward_velocity"])
+        cell["survival"].append(row["survival_rate"])
     return sorted({r["level"] for r in rows}), table
 
 
-def spread(values: list[float], percent: bool = True) -> str:
+def spread(values: list[float]) -> str:
+    """Mean [min, max] in percent."""
     if not values:
         return "-"
-    scale = 100 if percent else 1
-    v = np.asarray(values) * scale
+    v = np.asarray(values) * 100
     return f"{v.mean():.0f} [{v.min():.0f}, {v.max():.0f}]" if len(v) > 1 else f"{v[0]:.0f}"
+
+
+def mean(values: list[float]) -> str:
+    return f"{100 * np.mean(values):.0f}" if values else "-"
 
 
 def markdown(path: Path) -> str:
     levels, table = relative_table(path)
     seeds = {label: len(table[label][levels[0]]["survival"]) for label in table}
     lines = [
-        f"`{path.name}`: return relative to the unbroken policy, % (survival, %)",
+        f"`{path.name}`: return relative to the unbroken policy's, % [min, max over runs];"
+        " forward velocity relative to the unbroken policy's, %; upright at the end, %",
         "",
         "| policy (runs) | " + " | ".join(f"{level:g}" for level in levels) + " |",
         "|---|" + "---|" * len(levels),
     ]
     for label in sorted(table):
         cells = [
-            f"{spread(table[label][level]['relative'])} ({spread(table[label][level]['survival'])})"
-            for level in levels
+            f"{spread(cell['relative'])} · v {mean(cell['velocity'])} · up {mean(cell['survival'])}"
+            for cell in (table[label][level] for level in levels)
         ]
         lines.append(f"| {label} ({seeds[label]}) | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
 def draw(paths: list[Path], figure_path: Path) -> None:
-    """One panel per sweep: relative return against level, mean over runs, min-max shaded."""
+    """One panel per sweep: relative return against level, mean over runs, min-max shaded; one
+    y axis for all, so that a broken arm and a broken leg compare at a glance."""
     from matplotlib.figure import Figure
 
     columns = min(len(paths), 4)
     rows = -(-len(paths) // columns)
     figure = Figure(figsize=(4 * columns, 3.3 * rows), layout="constrained")
-    axes = np.atleast_1d(figure.subplots(rows, columns, squeeze=False)).ravel()
+    axes = figure.subplots(rows, columns, squeeze=False, sharey=True).ravel()
     for axis, path in zip(axes, paths, strict=False):
         levels, table = relative_table(path)
         for label in sorted(table):
