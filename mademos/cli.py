@@ -253,7 +253,7 @@ def broken_motors(args: argparse.Namespace) -> dict[str, Any]:
 
 def compare_command(args: argparse.Namespace) -> None:
     """Trains the missing runs of algorithms x seeds on one env; curves and a table."""
-    from mademos.compare import compare
+    from mademos.compare import compare, output_path
     from mademos.config import parse_assignment
 
     assignments = dict(parse_assignment(text) for text in args.set)
@@ -269,7 +269,10 @@ def compare_command(args: argparse.Namespace) -> None:
         episodes=args.episodes,
     )
     print(markdown, end="")
-    print(f"written: {Path(args.out) / 'comparison.md'}, {Path(args.out) / 'learning_curves.png'}")
+    table, curves = (
+        output_path(Path(args.out), args.env, n) for n in ("comparison.md", "learning_curves.png")
+    )
+    print(f"written: {table}, {curves}")
 
 
 def robustness_command(args: argparse.Namespace) -> None:

@@ -35,6 +35,12 @@ def run_path(out: Path, env: str, algo: str, seed: int) -> Path:
     return out / f"{Path(env).stem}-{algo}-s{seed}"
 
 
+def output_path(out: Path, env: str, name: str) -> Path:
+    """OUT/<env>-NAME: the comparison's files, named by env so that the comparisons of several
+    envs share one run directory."""
+    return out / f"{Path(env).stem}-{name}"
+
+
 def train_missing(
     env: str,
     algos: Sequence[str],
@@ -122,17 +128,18 @@ def compare(
     num_envs: int = 64,
     episodes: int = 1,
 ) -> str:
-    """Trains what is missing, then writes OUT/learning_curves.png, OUT/comparison.md and
-    OUT/comparison.json; returns the markdown table."""
+    """Trains what is missing, then writes OUT/<env>-learning_curves.png,
+    OUT/<env>-comparison.md and OUT/<env>-comparison.json; returns the markdown table."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     paths = train_missing(env, algos, seeds, out, flags, assignments)
     curves: dict[str, list[dict[str, list[float]]]] = defaultdict(list)
     for path in paths:
         curves[RunDir(path).read_config()["algo"]].append(read_metrics(RunDir(path).metrics_path))
-    seed_spread_curves(curves, out / "learning_curves.png", title=f"{env}, seeds {list(seeds)}")
+    title = f"{env}, seeds {list(seeds)}"
+    seed_spread_curves(curves, output_path(out, env, "learning_curves.png"), title=title)
     rows = evaluations(paths, num_envs, episodes)
     markdown = table(rows)
-    (out / "comparison.md").write_text(markdown)
-    (out / "comparison.json").write_text(json.dumps(rows, indent=2))
+    output_path(out, env, "comparison.md").write_text(markdown)
+    output_path(out, env, "comparison.json").write_text(json.dumps(rows, indent=2))
     return markdown

@@ -17,11 +17,11 @@ def test_compare_trains_what_is_missing_and_reuses_what_is_there(tmp_path, capsy
     assert main([*args, *options, *settings]) == 0
     names = sorted(p.name for p in out.iterdir() if p.is_dir())
     assert names == [f"quadruped_flat-{a}-s{s}" for a in ("demos", "ppo") for s in (0, 1)]
-    markdown = (out / "comparison.md").read_text()
+    markdown = (out / "quadruped_flat-comparison.md").read_text()
     assert "| demos | 0,1 | 0.0M |" in markdown and "| ppo | 0,1 |" in markdown
-    assert len(json.loads((out / "comparison.json").read_text())) == 4
-    assert (out / "learning_curves.png").stat().st_size > 0
-    seed_of = json.loads((out / "comparison.json").read_text())[1]["seed"]
+    assert len(json.loads((out / "quadruped_flat-comparison.json").read_text())) == 4
+    assert (out / "quadruped_flat-learning_curves.png").stat().st_size > 0
+    seed_of = json.loads((out / "quadruped_flat-comparison.json").read_text())[1]["seed"]
     assert seed_of == 1
     checkpoint = out / "quadruped_flat-demos-s0" / "checkpoints" / "last.pt"
     before = checkpoint.stat().st_mtime_ns
@@ -29,6 +29,10 @@ def test_compare_trains_what_is_missing_and_reuses_what_is_there(tmp_path, capsy
     assert main([*args, *options, *settings]) == 0  # all finished: nothing trains again
     assert checkpoint.stat().st_mtime_ns == before
     assert "| demos |" in capsys.readouterr().out
+    other = ["compare", "--env", "humanoid_flat", "--algos", "ppo", "--seeds", "0"]
+    assert main([*other, *options, *settings]) == 0  # another env's comparison beside it
+    assert (out / "quadruped_flat-comparison.md").read_text() == markdown
+    assert "| ppo | 0 |" in (out / "humanoid_flat-comparison.md").read_text()
 
 
 def test_an_unknown_algorithm_is_refused(tmp_path, capsys):
