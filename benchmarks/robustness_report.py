@@ -14,20 +14,16 @@ episode's end).
 from __future__ import annotations
 
 import argparse
-import csv
 from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
 
+from mademos.robustness import read_rows
+
 
 def read_sweep(path: Path) -> list[dict]:
-    with open(path / "robustness.csv", newline="") as handle:
-        rows = list(csv.DictReader(handle))
-    for row in rows:
-        for key in ("level", "episode_return", "survival_rate", "forward_velocity"):
-            row[key] = float(row[key])
-    return rows
+    return read_rows(path / "robustness.csv")
 
 
 def unbroken(path: Path) -> dict[tuple[str, str], dict]:

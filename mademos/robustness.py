@@ -93,28 +93,33 @@ def sweep(
 
 
 TEXT_COLUMNS = ("label", "run", "kind", "broken")
+COUNT_COLUMNS = ("seed", "env_steps", "num_envs", "episodes", "eval_seed")
+
+
+def typed(column: str, value: Any) -> Any:
+    """A CSV cell (or a setting) as the type its column holds."""
+    if column in TEXT_COLUMNS:
+        return value
+    return int(float(value)) if column in COUNT_COLUMNS else float(value)
+
+
+def read_rows(path: Path) -> list[dict[str, Any]]:
+    """The rows of a sweep's robustness.csv, typed."""
+    with open(path, newline="") as handle:
+        return [{k: typed(k, v) for k, v in row.items()} for row in csv.DictReader(handle)]
 
 
 def previous_rows(path: Path, setting: dict[str, Any]) -> dict[tuple[str, str, int, float], dict]:
     """(label, run, env steps, level) -> row of the sweep already in `path`; refuses one of another
     malfunction or evaluation setting, whose rows this sweep would otherwise overwrite."""
-    if not path.is_file():
-        return {}
-    with open(path, newline="") as handle:
-        rows = [
-            {k: v if k in TEXT_COLUMNS else float(v) for k, v in row.items()}
-            for row in csv.DictReader(handle)
-        ]
+    rows = read_rows(path) if path.is_file() else []
     for row in rows:
-        if any(row.get(k) != (v if k in TEXT_COLUMNS else float(v)) for k, v in setting.items()):
+        if any(row.get(k) != typed(k, v) for k, v in setting.items()):
             raise MademosError(
                 f"{path} holds another sweep ({row.get('kind')} on {row.get('broken')}, "
-                f"{int(row.get('num_envs', 0))} robots x {int(row.get('episodes', 0))} episodes); "
+                f"{row.get('num_envs', 0)} robots x {row.get('episodes', 0)} episodes); "
                 "choose another --out"
             )
-    for row in rows:
-        for count in ("seed", "env_steps", "num_envs", "episodes", "eval_seed"):
-            row[count] = int(row[count])
     return {(row["label"], row["run"], row["env_steps"], row["level"]): row for row in rows}
 
 
