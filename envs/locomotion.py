@@ -5,9 +5,10 @@ terminated [N], truncated [N], info: `StepInfo`). It is a `gymnasium.vector.Vect
 same-step autoreset mode: a robot whose episode ends is reset in the same step, its last
 observation in `info["final_obs"]` (an object array [N], Gymnasium's convention, with the mask
 `info["_final_obs"]`) and its last privileged state in `info["final_state"]` (rows of the
-finished robots `info["done_ids"]`), so timeouts can be bootstrapped. Observations,
-rewards and terminations are numpy, vectorized over robots; physics runs in C threads
-(`BatchedSim`).
+finished robots `info["done_ids"]`), so timeouts can be bootstrapped. Physics runs in C
+threads (`BatchedSim`); observations, rewards and terminations are NumPy code vectorized over
+robots, which is also the specification of the compiled kernel (`compiled_task`) that computes
+them in one call for every env without a held object.
 
 The env is composed of parts, each with its own state: `Kinematics` (reading the base and
 joints), `Commands`, `Randomization`, `Malfunctions`, the terrain `Curriculum`, and in the
@@ -24,6 +25,7 @@ from typing import Any, ClassVar
 import gymnasium as gym
 import numpy as np
 
+from mademos.envs import compiled_task
 from mademos.envs.builder import TORQUE_PREFIX, add_plane, build_model
 from mademos.envs.commands import Commands
 from mademos.envs.config import EnvConfig, MalfunctionConfig
@@ -225,6 +227,9 @@ class LocomotionEnv(gym.vector.VectorEnv):
         for malfunction in config.malfunctions:
             self._break(malfunction)
         self._no_levels = np.zeros(num_envs)  # terrain level in the state without a curriculum
+        self._flat_ground = np.zeros(num_envs)
+        self._no_noise = np.zeros((num_envs, self.robot.num_motors))
+        self._compiled = compiled_task.CompiledTask(self) if compiled_task.supports(self) else None
         self._camera = RobotCamera(self.model)
 
     # -- set-up ------------------------------------------------------------------------------
@@ -299,30 +304,32 @@ class LocomotionEnv(gym.vector.VectorEnv):
         """Applies actions [N, n]; returns (obs [N, D], reward [N], terminated [N],
         truncated [N], info)."""
         actions = self._checked_actions(actions)
-        if self.config.last_action == "own":
-            if not self._own_reported:
-                raise RuntimeError(
-                    "this env observes each branch's own last output (last_action: own): step "
-                    "it through its multi-agent view (BatchedMultiAgentEnv, the PettingZoo "
-                    "env), which reports them"
-                )
-            self._own_reported = False
+        if self.config.last_action == "own" and not self._own_reported:
+            raise RuntimeError(
+                "this env observes each branch's own last output (last_action: own): step "
+                "it through its multi-agent view (BatchedMultiAgentEnv, the PettingZoo "
+                "env), which reports them"
+            )
         episode = self.episode
-        episode.last_actions[:] = episode.actions
-        np.minimum(np.maximum(actions, self.action_low), self.action_high, out=episode.actions)
-        targets = self.action_offset + self.config.control.action_scale * episode.actions
+        targets = self._take_actions(actions)
+        self._own_reported = False
         if self.held_object is not None:
             self.held_object.before_step()
-        diverged = self.sim.step(self.malfunctions.held_targets(targets))
+        diverged = self.sim.step(targets)
         held = self._hold_object(diverged)
         if np.count_nonzero(diverged):
             self.reset_robots(np.flatnonzero(diverged))
         episode.episode_step += 1
         self.randomization.push_due(episode.episode_step, self.rng)
         self.commands.resample_due(episode.episode_step, self.rng)
-        quantities = self._quantities(held)
-        reward, terms = self.rewards.compute(quantities)
-        fell = self._fallen(quantities)
+        if self._compiled is not None:
+            reward, terms, fell, forward_velocity = self._compiled_task()
+        else:
+            quantities = self._quantities(held)
+            reward, terms = self.rewards.compute(quantities)
+            fell = self._fallen(quantities)
+            forward_velocity = quantities.lin_vel[:, 0]
+            episode.obs[:] = self._observe(quantities)
         terminated = fell & ~diverged
         truncated = (episode.episode_step >= self.max_episode_steps) | diverged
         if self._next_step:  # robots whose episode ended last step start a new one now
@@ -332,8 +339,8 @@ class LocomotionEnv(gym.vector.VectorEnv):
         done = terminated | truncated
         info = StepInfo(
             reward_terms=terms,
-            forward_velocity=quantities.lin_vel[:, 0],
-            target_velocity=quantities.command[:, 0].copy(),
+            forward_velocity=forward_velocity,
+            target_velocity=self.commands.values[:, 0].copy(),
             fell=fell,
             diverged=diverged,
             episode_length=episode.episode_step.copy(),
@@ -348,7 +355,6 @@ class LocomotionEnv(gym.vector.VectorEnv):
                 grip_force=held.force,
             )
         obs = episode.obs
-        obs[:] = self._observe(quantities)
         if np.count_nonzero(done):
             ids = np.flatnonzero(done)
             if not self._next_step:
@@ -517,6 +523,28 @@ class LocomotionEnv(gym.vector.VectorEnv):
             held_object=held,
         )
 
+    def _compiled_task(self) -> tuple[np.ndarray, dict[str, np.ndarray], np.ndarray, np.ndarray]:
+        """This step's reward [N], weighted terms {name: [N]}, falls [N] and forward velocity
+        [N] from the compiled kernel, which also writes the observations into `episode.obs`."""
+        episode = self.episode
+        noise = self.malfunctions.sensor_noise(self.num_envs, self.rng)
+        q_noise, qd_noise = (self._no_noise, self._no_noise) if noise is None else noise
+        observed = episode.own_actions if self.config.last_action == "own" else episode.actions
+        reward, terms, fell, forward = self._compiled.evaluate(
+            self.sim.state,
+            self.sim.sensordata,
+            episode.actions,
+            episode.last_actions,
+            observed,
+            episode.episode_step,
+            self.commands.values,
+            self.ground_height(),
+            q_noise,
+            qd_noise,
+            episode.obs,
+        )
+        return reward, dict(zip(self.reward_names, terms, strict=True)), fell, forward
+
     def _fallen(self, s: StepQuantities) -> np.ndarray:
         term = self.config.termination
         tilted = s.gravity[:, 2] > -np.cos(term.max_tilt)
@@ -526,9 +554,13 @@ class LocomotionEnv(gym.vector.VectorEnv):
 
     def base_height(self, ids: Index = ALL) -> np.ndarray:
         """Base height above the terrain under it [K] (m) of robots `ids`."""
-        position = self.sim.view("qpos", ids)[:, :3]
-        ground = self.terrain.height_at(position[:, :2]) if self.terrain is not None else 0.0
-        return position[:, 2] - ground
+        return self.sim.view("qpos", ids)[:, 2] - self.ground_height(ids)
+
+    def ground_height(self, ids: Index = ALL) -> np.ndarray:
+        """The terrain's height [K] (m) under the bases of robots `ids`."""
+        if self.terrain is None:
+            return self._flat_ground[ids]
+        return self.terrain.height_at(self.sim.view("qpos", ids)[:, :2])
 
     def _walked(self, ids: np.ndarray) -> np.ndarray:
         start = self.episode.origins[ids, :2]
@@ -642,13 +674,31 @@ class LocomotionEnv(gym.vector.VectorEnv):
             raise ValueError(
                 f"actions must have shape {expected} (robots, motors), got {actions.shape}"
             )
-        if not np.isfinite(actions).all():
-            robot, motor = np.argwhere(~np.isfinite(actions))[0]
+        return actions
+
+    def _take_actions(self, actions: np.ndarray) -> np.ndarray:
+        """Makes actions [N, n] this step's (clipped; the previous ones become the last
+        actions) and returns their PD targets [N, n]; NaN or inf actions are a ValueError that
+        changes nothing."""
+        episode, malfunctions = self.episode, self.malfunctions
+        targets, bad = compiled_task.apply_actions(
+            actions,
+            episode.actions,
+            episode.last_actions,
+            self.action_low,
+            self.action_high,
+            self.action_offset,
+            self.config.control.action_scale,
+            malfunctions.stuck,
+            malfunctions.angle,
+        )
+        if bad >= 0:
+            robot, motor = divmod(bad, self.robot.num_motors)
             raise ValueError(
                 "actions contain NaN or inf (first at robot "
                 f"{robot}, motor '{self.robot.motors[motor]}')"
             )
-        return actions
+        return targets
 
     def report_own_actions(self, own: np.ndarray) -> None:
         """Each motor's branch's own output [N, n] in the step about to be taken, for the

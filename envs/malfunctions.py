@@ -72,11 +72,23 @@ class Malfunctions:
         self, q: np.ndarray, qd: np.ndarray, rng: np.random.Generator
     ) -> tuple[np.ndarray, np.ndarray]:
         """Joint positions and velocities [K, n] as the noisy sensors report them."""
-        if not self.noise.any():
+        noise = self.sensor_noise(len(q), rng)
+        if noise is None:
             return q, qd
-        return q + rng.normal(size=q.shape) * self.noise, qd + rng.normal(
-            size=qd.shape
-        ) * self.noise
+        return q + noise[0], qd + noise[1]
+
+    def sensor_noise(
+        self, count: int, rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray] | None:
+        """This step's noise on the observed joint positions and velocities of `count` robots
+        ([count, n] each, positions drawn first), or None without noisy motors."""
+        if not self.noise.any():
+            return None
+        n = len(self.motors)
+        return (
+            rng.normal(size=(count, n)) * self.noise,
+            rng.normal(size=(count, n)) * self.noise,
+        )
 
     def state_dict(self) -> dict[str, Any]:
         return {"noise": self.noise.copy(), "stuck": self.stuck.copy(), "angle": self.angle.copy()}

@@ -10,6 +10,7 @@ Two action modes (paper, Preliminary):
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Literal
 
@@ -59,9 +60,7 @@ class BranchActions:
         self._agent_set = set(self.agents)
         # global: every agent adds to all motors; local: each adds into its own motors, so a
         # motor on several branches gets the sum of its owners' outputs
-        self._targets = {
-            a: slice(None) if mode == "global" else i for a, i in self.motor_index.items()
-        }
+        self._targets = {a: None if mode == "global" else i for a, i in self.motor_index.items()}
         self.low = {a: env.action_low[i] for a, i in self.motor_index.items()}
         self.high = {a: env.action_high[i] for a, i in self.motor_index.items()}
         # each agent's own branch motors: where they sit in its action, and in the robot's
@@ -100,14 +99,18 @@ class BranchActions:
             )
         total = np.zeros((batch, self.num_motors))
         for agent, index in self._targets.items():
-            action = actions[agent]
-            if np.shape(action) != (batch, self.size[agent]):
+            action = np.asarray(actions[agent])
+            if action.shape != (batch, self.size[agent]):
                 raise ValueError(
                     f"action of agent '{agent}' must have shape {(batch, self.size[agent])}, "
-                    f"got {np.shape(action)}"
+                    f"got {action.shape}"
                 )
-            total[:, index] += action
-        if not np.isfinite(total).all():
+            if index is None:
+                total += action
+            else:
+                total[:, index] += action
+        # one sum is the quick test; an overflowing sum of finite totals is no error
+        if not math.isfinite(total.sum()) and not np.isfinite(total).all():
             bad = [a for a in self.agents if not np.isfinite(actions[a]).all()]
             if bad:
                 raise ValueError(f"actions of agents {bad} contain NaN or inf")
@@ -177,18 +180,22 @@ class BatchedMultiAgentEnv:
         """Takes {agent: [N, m_i]}; returns five dicts keyed by agent: observations [N, d_i],
         rewards [N] (shared), terminations [N], truncations [N], infos (the env's step info,
         including the global `final_obs` rows of robots that were reset)."""
-        combined = self.actions.combine(actions, self.num_envs)  # checks the actions first
-        if self.env.config.last_action == "own":
-            self.env.report_own_actions(self.actions.own_outputs(actions, self.num_envs))
-        obs, reward, terminated, truncated, info = self.env.step(combined)
-        observations = self.split(obs)
+        obs, reward, terminated, truncated, info = self.step_robots(actions)
         return (
-            observations,
+            self.split(obs),
             dict.fromkeys(self.agents, reward),
             dict.fromkeys(self.agents, terminated),
             dict.fromkeys(self.agents, truncated),
             dict.fromkeys(self.agents, info),
         )
+
+    def step_robots(self, actions: Mapping[str, np.ndarray]):
+        """Takes {agent: [N, m_i]}; returns the robots' step: (global observations [N, D],
+        reward [N], terminated [N], truncated [N], info)."""
+        combined = self.actions.combine(actions, self.num_envs)  # checks the actions first
+        if self.env.config.last_action == "own":
+            self.env.report_own_actions(self.actions.own_outputs(actions, self.num_envs))
+        return self.env.step(combined)
 
     def state(self) -> np.ndarray:
         """Privileged state [N, state_dim] for centralized critics."""

@@ -83,19 +83,20 @@ class MademosParallelEnv(ParallelEnv):
                 f"{type(actions).__name__}"
             )
         batched = {a: np.asarray(action, dtype=np.float64)[None] for a, action in actions.items()}
-        obs, rewards, terminations, truncations, infos = self.batched.step(batched)
-        info = infos[self.agents[0]]
-        done = bool(terminations[self.agents[0]][0] or truncations[self.agents[0]][0])
+        obs, reward, terminated, truncated, info = self.batched.step_robots(batched)
+        terminated, truncated = bool(terminated[0]), bool(truncated[0])
+        done = terminated or truncated
         if done and "final_obs" in info:
             # the batched env already reset the robot; report the episode's last observation
-            obs = self.batched.split(final_observations(info))
-        agent_info = robot_info(info)
+            obs = final_observations(info)
+        row = obs[0]
+        agents, agent_info = self.agents, robot_info(info)
         result = (
-            {a: obs[a][0] for a in self.agents},
-            {a: float(rewards[a][0]) for a in self.agents},
-            {a: bool(terminations[a][0]) for a in self.agents},
-            {a: bool(truncations[a][0]) for a in self.agents},
-            {a: dict(agent_info) for a in self.agents},
+            {a: row[index] for a, index in self.batched.observation_index.items()},
+            dict.fromkeys(agents, reward.item(0)),
+            dict.fromkeys(agents, terminated),
+            dict.fromkeys(agents, truncated),
+            {a: dict(agent_info) for a in agents},
         )
         if done:
             self.agents = []

@@ -98,8 +98,10 @@ class Rewards:
         middle, half = (low + high) / 2, (high - low) / 2 * config.soft_limit
         self.soft_lower = np.where(limited, middle - half, -np.inf)
         self.soft_upper = np.where(limited, middle + half, np.inf)
-        self._tracking = -1.0 / config.tracking_sigma
-        self._pose = -1.0 / (config.pose_sigma * len(lower))  # the kernel of the mean error
+        # exponents per squared error of the tracking and gait-pose kernels (the pose kernel
+        # is of the mean error over the motors)
+        self.tracking_exponent = -1.0 / config.tracking_sigma
+        self.pose_exponent = -1.0 / (config.pose_sigma * len(lower))
 
     @property
     def names(self) -> list[str]:
@@ -118,11 +120,11 @@ class Rewards:
 
     def _reward_tracking_lin_vel(self, s: StepQuantities) -> np.ndarray:
         error = s.command[:, :2] - s.lin_vel[:, :2]
-        return np.exp(_row_sum(error * error) * self._tracking)
+        return np.exp(_row_sum(error * error) * self.tracking_exponent)
 
     def _reward_tracking_ang_vel(self, s: StepQuantities) -> np.ndarray:
         error = s.command[:, 2] - s.ang_vel[:, 2]
-        return np.exp(error * error * self._tracking)
+        return np.exp(error * error * self.tracking_exponent)
 
     def _reward_lin_vel_z(self, s: StepQuantities) -> np.ndarray:
         return s.lin_vel[:, 2] ** 2
@@ -150,7 +152,7 @@ class Rewards:
 
     def _reward_gait_pose(self, s: StepQuantities) -> np.ndarray:
         error = s.q - s.q_ref
-        return np.exp(_row_sum(error * error) * self._pose)
+        return np.exp(_row_sum(error * error) * self.pose_exponent)
 
     def _reward_gait_contact(self, s: StepQuantities) -> np.ndarray:
         if s.contacts.shape[1] == 0:

@@ -12,6 +12,7 @@ from __future__ import annotations
 import copy
 
 import mujoco
+import numba
 import numpy as np
 from mujoco import rollout
 
@@ -24,6 +25,9 @@ COMPONENTS = sorted(
         if int(c) & int(FULL) and int(c).bit_count() == 1
     ),
     key=int,
+)
+BAD_STATE = slice(  # MuJoCo's warnings that it reset a state with bad qpos, qvel or qacc
+    int(mujoco.mjtWarning.mjWARN_BADQPOS), int(mujoco.mjtWarning.mjWARN_BADQACC) + 1
 )
 MAX_SPEED = 1e3  # |qvel| above this (rad/s or m/s) is treated as a diverged simulation
 
@@ -75,6 +79,8 @@ class BatchedSim:
         self._threads = max(1, min(nthread, num_envs))
         self._runner = rollout.Rollout(nthread=self._threads)
         self._datas = [mujoco.MjData(model) for _ in range(self._threads)]
+        # MuJoCo counts the states it found bad and reset (a view of robot 0's data's counters)
+        self._bad_state_warnings = self._datas[0].warning.number[BAD_STATE]
         self._out_state = np.empty((num_envs, substeps, self.nstate))
         self._out_sensors = np.empty((num_envs, substeps, model.nsensordata))
         self._models = [self.variants[0]] * num_envs
@@ -121,6 +127,17 @@ class BatchedSim:
         """
         # the clock a robot should reach, less half a step of slack
         expected = self.state[:, self._time] + self._advance
+        reset_by_mujoco = False
+        if self.num_envs == 1:
+            reset_by_mujoco = self._step_one(ctrl[0])
+        else:
+            self._rollout(ctrl)
+        qvel = self.slices["qvel"]
+        diverged = _diverged(self.state, expected, self._time, qvel.start, qvel.stop)
+        diverged[0] |= reset_by_mujoco
+        return diverged
+
+    def _rollout(self, ctrl: np.ndarray) -> None:
         nu = self.model.nu
         self._control[:, :, :nu] = ctrl[:, None, :]
         self._control[:, :, nu:] = self.eq_active[:, None, :]
@@ -137,11 +154,22 @@ class BatchedSim:
         )
         self.state[:] = self._out_state[:, -1]
         self.sensordata[:] = self._out_sensors[:, -1]
-        # MuJoCo resets a robot whose qpos/qvel/qacc went bad (its clock then jumps back);
-        # a NaN speed compares False, so it counts as too fast
-        reset_by_mujoco = self.state[:, self._time] < expected
-        too_fast = ~(np.abs(self.state[:, self.slices["qvel"]]).max(axis=1) <= MAX_SPEED)
-        return too_fast | reset_by_mujoco
+
+    def _step_one(self, ctrl: np.ndarray) -> bool:
+        """One robot: `mj_step` on its own data, the same physics as a rollout without the
+        rollout's per-call set-up (a fifth of a single robot's step). Returns whether MuJoCo
+        found the state bad and reset it (a rollout stops there, so its clock shows it; after
+        a reset to time 0 the clock of `mj_step`'s further substeps would not)."""
+        model, data = self._models[0], self._datas[0]
+        self._bad_state_warnings[:] = 0
+        mujoco.mj_setState(model, data, self.state[0], FULL)
+        data.qacc_warmstart[:] = 0.0  # as a rollout starts (the state does not carry it)
+        data.ctrl[:] = ctrl
+        data.eq_active[:] = self.eq_active[0]
+        mujoco.mj_step(model, data, self.substeps)
+        mujoco.mj_getState(model, data, self.state[0], FULL)
+        self.sensordata[0] = data.sensordata
+        return bool(self._bad_state_warnings.any())
 
     def reset(self, ids: np.ndarray) -> None:
         """Puts robots `ids` back in the home keyframe state (callers then move them)."""
@@ -174,3 +202,17 @@ class BatchedSim:
     def close(self) -> None:
         """Stops the worker threads."""
         self._runner.close()
+
+
+@numba.njit(cache=True)
+def _diverged(state, expected, time, qvel_start, qvel_stop):
+    """[N] bool: robots whose speed passed MAX_SPEED or is NaN, or whose clock fell short of
+    `expected` [N] (MuJoCo resets a robot whose qpos/qvel/qacc went bad, and its clock jumps
+    back)."""
+    diverged = np.empty(state.shape[0], dtype=np.bool_)
+    for k in range(state.shape[0]):
+        bad = state[k, time] < expected[k]
+        for j in range(qvel_start, qvel_stop):
+            bad |= not abs(state[k, j]) <= MAX_SPEED  # NaN compares False: too fast
+        diverged[k] = bad
+    return diverged

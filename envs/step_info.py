@@ -73,8 +73,8 @@ def robot_info(info: StepInfo, robot: int = 0) -> dict[str, Any]:
     """One robot's scalars of a step's info (reward terms, velocity, falls), as single-robot
     envs report them."""
     return {
-        "reward_terms": {k: float(v[robot]) for k, v in info["reward_terms"].items()},
-        "forward_velocity": float(info["forward_velocity"][robot]),
-        "target_velocity": float(info["target_velocity"][robot]),
+        "reward_terms": {k: v.item(robot) for k, v in info["reward_terms"].items()},
+        "forward_velocity": info["forward_velocity"].item(robot),
+        "target_velocity": info["target_velocity"].item(robot),
         "fell": bool(info["fell"][robot]),
     }

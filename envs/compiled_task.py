@@ -1,0 +1,264 @@
+"""The walking task of a step as one compiled kernel: quantities, reward terms, falls and
+observations of N robots in a single call (numba), instead of some hundred small NumPy calls.
+
+A NumPy call costs 1-3 µs whatever its size, so the single robot of a PettingZoo env paid
+about 150 µs a step for the task against about 50 µs of physics; this kernel takes a few.
+The NumPy code (`Kinematics`, `ReferenceGait`, `Rewards`, `LocomotionEnv._fallen` and
+`_observe`) stays the specification: tests check the kernel against it term by term. Envs
+with a held object use that code (their terms read the object's quantities). Every env takes
+its actions (checked, clipped, turned into PD targets) through `apply_actions`.
+
+Shapes: N robots, n motors, F feet, T enabled reward terms, D observation.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numba
+import numpy as np
+
+if TYPE_CHECKING:
+    from mademos.envs.locomotion import LocomotionEnv
+
+# the terms the kernel computes, in the order of its term ids
+TERMS = (
+    "tracking_lin_vel",
+    "tracking_ang_vel",
+    "lin_vel_z",
+    "ang_vel_xy",
+    "orientation",
+    "torques",
+    "action_rate",
+    "dof_pos_limits",
+    "collision",
+    "gait_pose",
+    "gait_contact",
+)
+# where each observation group starts (-1: not observed), in the kernel's `offsets`
+GROUPS = ("gravity", "clock", "joint_pos", "joint_vel", "last_action", "command")
+
+
+def supports(env: LocomotionEnv) -> bool:
+    """The kernel computes this env's task: no held object, and only the terms it knows."""
+    return env.held_object is None and all(name in TERMS for name in env.reward_names)
+
+
+class CompiledTask:
+    """One env's task as the kernel computes it: its constant arrays, and the call.
+
+    Args:
+        env: the env whose task this computes (read once: its indices, gait, reward scales,
+            limits and observation layout).
+    """
+
+    def __init__(self, env: LocomotionEnv):
+        config, rewards, gait = env.config, env.rewards, env.gait
+        qpos, qvel = env.sim.slices["qpos"], env.sim.slices["qvel"]
+        sensors = (env.torque_sensors, env.foot_sensors, env.penalized_sensors)
+        slices = env.layout.slices
+        term = config.termination
+        scalars = [
+            env.dt,
+            config.gait.period,
+            config.gait.duty,
+            rewards.tracking_exponent,
+            rewards.pose_exponent,
+            float(rewards.config.only_positive),
+            -np.cos(term.max_tilt),  # the gravity z in the base frame beyond which it fell
+            term.min_height,
+            config.dof_vel_scale,
+        ]
+        self.constants = (  # the kernel's arguments after a step's arrays
+            (qpos.start + env.kinematics.qpos_ids).astype(np.int64),
+            (qvel.start + env.kinematics.qvel_ids).astype(np.int64),
+            np.array([qpos.start, qvel.start], dtype=np.int64),
+            *(np.asarray(s, dtype=np.int64) for s in (*sensors, env.terminal_sensors)),
+            gait.default_pose,
+            gait.amplitude,
+            gait.phase,
+            gait.foot_phase,
+            np.array([TERMS.index(name) for name, _, _ in rewards.terms], dtype=np.int64),
+            np.array([weight for _, _, weight in rewards.terms]),
+            rewards.soft_lower,
+            rewards.soft_upper,
+            np.array(scalars),
+            np.array([slices[g].start if g in slices else -1 for g in GROUPS], dtype=np.int64),
+            env.robot.default_pose.astype(np.float64),
+        )
+
+    def evaluate(self, *step: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """One step's task for every robot after its physics.
+
+        Args, in this order:
+            state: [N, nstate] physics states; sensordata: [N, nsensordata].
+            actions, last_actions: [N, n] this step's and the previous step's actions.
+            observed_actions: [N, n] what the `last_action` observation shows.
+            episode_step: [N] control steps since the reset (the gait clock).
+            command: [N, 3] velocity targets.
+            ground: [N] terrain height under each base [m].
+            q_noise, qd_noise: [N, n] noise added to the observed joint positions and
+                velocities.
+            obs: [N, D] float32, written with the observations.
+
+        Returns:
+            (reward [N], weighted terms [T, N] in the config's order, fell [N] bool, forward
+            velocity [N] in the base frame).
+        """
+        return _evaluate(*step, *self.constants)
+
+
+@numba.njit(cache=True)
+def apply_actions(actions, applied, last_actions, low, high, offset, scale, stuck, angle):
+    """Takes a step's actions [N, n]: the applied ones move to `last_actions`, the new ones are
+    clipped to [low, high] [n] into `applied`. Returns (PD targets [N, n]: offset + scale x
+    action, stuck motors at their `angle` [n]; -1), or, changing nothing, (unset targets; the
+    flat index of the first NaN or inf action)."""
+    num_robots, n = actions.shape
+    targets = np.empty((num_robots, n))
+    for k in range(num_robots):
+        for i in range(n):
+            if not np.isfinite(actions[k, i]):
+                return targets, k * n + i
+    for k in range(num_robots):
+        for i in range(n):
+            last_actions[k, i] = applied[k, i]
+            applied[k, i] = min(max(actions[k, i], low[i]), high[i])
+            targets[k, i] = angle[i] if stuck[i] else offset[i] + scale * applied[k, i]
+    return targets, -1
+
+
+@numba.njit(cache=True)
+def _rotation(qpos: np.ndarray, start: int) -> np.ndarray:
+    """Base->world rotation [3, 3] of the quaternion (w, x, y, z) at qpos[start + 3:]."""
+    w, x, y, z = qpos[start + 3], qpos[start + 4], qpos[start + 5], qpos[start + 6]
+    r = np.empty((3, 3))
+    r[0, 0] = 1.0 - 2.0 * (y * y + z * z)
+    r[0, 1] = 2.0 * (x * y - w * z)
+    r[0, 2] = 2.0 * (x * z + w * y)
+    r[1, 0] = 2.0 * (x * y + w * z)
+    r[1, 1] = 1.0 - 2.0 * (x * x + z * z)
+    r[1, 2] = 2.0 * (y * z - w * x)
+    r[2, 0] = 2.0 * (x * z - w * y)
+    r[2, 1] = 2.0 * (y * z + w * x)
+    r[2, 2] = 1.0 - 2.0 * (x * x + y * y)
+    return r
+
+
+@numba.njit(cache=True)
+def _evaluate(
+    state,
+    sensordata,
+    actions,
+    last_actions,
+    observed_actions,
+    episode_step,
+    command,
+    ground,
+    q_noise,
+    qd_noise,
+    obs,
+    qpos_ids,
+    qvel_ids,
+    base,
+    torque_sensors,
+    foot_sensors,
+    penalized_sensors,
+    terminal_sensors,
+    gait_pose,
+    amplitude,
+    joint_phase,
+    foot_phase,
+    term_ids,
+    weights,
+    soft_lower,
+    soft_upper,
+    scalars,
+    offsets,
+    default_pose,
+):
+    num_robots, n, num_feet = state.shape[0], len(qpos_ids), len(foot_sensors)
+    dt, period, duty, tracking, pose_kernel, only_positive = scalars[:6]
+    upright, min_height, vel_scale = scalars[6], scalars[7], scalars[8]
+    reward = np.zeros(num_robots)
+    terms = np.empty((len(term_ids), num_robots))
+    fell = np.empty(num_robots, dtype=np.bool_)
+    forward = np.empty(num_robots)
+    values = np.empty(len(TERMS))
+    for k in range(num_robots):
+        s, sensors = state[k], sensordata[k]
+        rotation = _rotation(s, base[0])
+        v = np.empty(3)
+        for j in range(3):  # world -> base frame: v_base = R^T v_world
+            v[j] = (
+                s[base[1]] * rotation[0, j]
+                + s[base[1] + 1] * rotation[1, j]
+                + s[base[1] + 2] * rotation[2, j]
+            )
+        wx, wy, wz = s[base[1] + 3], s[base[1] + 4], s[base[1] + 5]
+        gx, gy, gz = -rotation[2, 0], -rotation[2, 1], -rotation[2, 2]
+        phase = np.mod(episode_step[k] * dt / period, 1.0)
+
+        torques = 0.0
+        action_rate = 0.0
+        limits = 0.0
+        pose_error = 0.0
+        for i in range(n):
+            q = s[qpos_ids[i]]
+            torque = sensors[torque_sensors[i]]
+            change = actions[k, i] - last_actions[k, i]
+            torques += torque * torque
+            action_rate += change * change
+            limits += max(soft_lower[i] - q, 0.0) + max(q - soft_upper[i], 0.0)
+            reference = gait_pose[i] + amplitude[i] * np.sin(2 * np.pi * (phase + joint_phase[i]))
+            pose_error += (q - reference) ** 2
+        on_pattern = 0
+        for f in range(num_feet):
+            touching = sensors[foot_sensors[f]] > 0
+            stance = np.mod(phase + foot_phase[f], 1.0) < duty
+            on_pattern += touching == stance
+        body_contacts = 0
+        for c in range(len(penalized_sensors)):
+            body_contacts += sensors[penalized_sensors[c]] > 0
+
+        ex, ey, eyaw = command[k, 0] - v[0], command[k, 1] - v[1], command[k, 2] - wz
+        values[0] = np.exp((ex * ex + ey * ey) * tracking)
+        values[1] = np.exp(eyaw * eyaw * tracking)
+        values[2] = v[2] ** 2
+        values[3] = wx * wx + wy * wy
+        values[4] = gx * gx + gy * gy
+        values[5] = torques
+        values[6] = action_rate
+        values[7] = limits
+        values[8] = float(body_contacts)
+        values[9] = np.exp(pose_error * pose_kernel)
+        values[10] = on_pattern * (1.0 / num_feet) if num_feet else 0.0
+        total = 0.0
+        for t in range(len(term_ids)):
+            terms[t, k] = weights[t] * values[term_ids[t]]
+            total += terms[t, k]
+        reward[k] = max(total, 0.0) if only_positive else total
+
+        touched = False
+        for c in range(len(terminal_sensors)):
+            touched |= sensors[terminal_sensors[c]] > 0
+        fell[k] = gz > upright or s[base[0] + 2] - ground[k] < min_height or touched
+        forward[k] = v[0]
+
+        o = obs[k]
+        if offsets[0] >= 0:
+            o[offsets[0]], o[offsets[0] + 1], o[offsets[0] + 2] = gx, gy, gz
+        if offsets[1] >= 0:
+            angle = 2 * np.pi * phase
+            o[offsets[1]], o[offsets[1] + 1] = np.sin(angle), np.sin(angle + np.pi / 2)
+        for i in range(n):
+            if offsets[2] >= 0:
+                o[offsets[2] + i] = s[qpos_ids[i]] + q_noise[k, i] - default_pose[i]
+            if offsets[3] >= 0:
+                o[offsets[3] + i] = (s[qvel_ids[i]] + qd_noise[k, i]) * vel_scale
+            if offsets[4] >= 0:
+                o[offsets[4] + i] = observed_actions[k, i]
+        if offsets[5] >= 0:
+            for j in range(3):
+                o[offsets[5] + j] = command[k, j]
+    return reward, terms, fell, forward
