@@ -85,7 +85,7 @@ def evaluations(paths: Sequence[Path], num_envs: int, episodes: int) -> list[dic
                 continue
             run = load_run(path, checkpoint)
             label = run.config.algo + ("(removal)" if checkpoint == DECOUPLED else "")
-            measured = evaluate(run, num_envs, episodes=episodes)
+            measured = evaluate(run, num_envs, episodes=episodes, by_term=True)
             rows.append(
                 {
                     "label": label,
@@ -98,11 +98,17 @@ def evaluations(paths: Sequence[Path], num_envs: int, episodes: int) -> list[dic
     return rows
 
 
-def table(rows: Sequence[dict[str, Any]]) -> str:
-    """Markdown: per label, the mean and standard deviation over seeds of each measure."""
+def by_label(rows: Sequence[dict[str, Any]]) -> dict[str, list[dict[str, Any]]]:
+    """The evaluation rows grouped by policy label, in their order."""
     grouped: dict[str, list[dict[str, Any]]] = defaultdict(list)
     for row in rows:
         grouped[row["label"]].append(row)
+    return grouped
+
+
+def table(rows: Sequence[dict[str, Any]]) -> str:
+    """Markdown: per label, the mean and standard deviation over seeds of each measure."""
+    grouped = by_label(rows)
     lines = [
         "| policy | seeds | env steps | forward velocity [m/s] | upright | return |",
         "|---|---|---|---|---|---|",
@@ -115,6 +121,23 @@ def table(rows: Sequence[dict[str, Any]]) -> str:
         seeds = ",".join(str(r["seed"]) for r in group)
         steps = f"{min(r['env_steps'] for r in group) / 1e6:.1f}M"
         lines.append(f"| {label} | {seeds} | {steps} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def term_table(rows: Sequence[dict[str, Any]]) -> str:
+    """Markdown: per label (columns) the mean over seeds of each reward term's return (rows),
+    to see where the returns differ."""
+    grouped = by_label(rows)
+    terms = [key for key in rows[0] if key.startswith("return_")]
+    lines = [
+        "| reward term | " + " | ".join(grouped) + " |",
+        "|---|" + "---|" * len(grouped),
+    ]
+    for key in terms:
+        means = [np.mean([r[key] for r in group]) for group in grouped.values()]
+        lines.append(
+            f"| {key.removeprefix('return_')} | " + " | ".join(f"{m:.3f}" for m in means) + " |"
+        )
     return "\n".join(lines) + "\n"
 
 
@@ -139,7 +162,7 @@ def compare(
     title = f"{env}, seeds {list(seeds)}"
     seed_spread_curves(curves, output_path(out, env, "learning_curves.png"), title=title)
     rows = evaluations(paths, num_envs, episodes)
-    markdown = table(rows)
+    markdown = table(rows) + "\nReturn by reward term (mean over seeds):\n\n" + term_table(rows)
     output_path(out, env, "comparison.md").write_text(markdown)
     output_path(out, env, "comparison.json").write_text(json.dumps(rows, indent=2))
     return markdown

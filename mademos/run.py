@@ -237,6 +237,7 @@ def evaluate(
     episodes: int = 1,
     make_policy: Callable[[BatchedMultiAgentEnv], Callable[[Observations], Observations]]
     | None = None,
+    by_term: bool = False,
     **env_overrides: Any,
 ) -> dict[str, float]:
     """Runs the deterministic policy for `episodes` episodes (or `seconds` each) of
@@ -252,6 +253,8 @@ def evaluate(
     episodes (normal approximation; the velocity's from each robot-episode's own mean). In an
     env with a held object, also the fraction of robot-episodes that end (or fall) with the
     object still held, `object_held_rate`, and, for an object that can spill, `spill_rate`.
+    With `by_term`, also `return_<term>`: the mean return of each weighted reward term (they
+    add up to the return unless the summed reward was clipped at zero).
     """
     # the multi-agent view the run trained in: it reports what an env with `last_action: own`
     # observes
@@ -263,6 +266,7 @@ def evaluate(
         options = None if terrain_level is None else {"terrain_level": terrain_level}
         steps = robots.max_episode_steps if seconds is None else round(seconds / robots.dt)
         velocity, returns, alive_steps, upright, target = [], [], [], [], []
+        term_returns: dict[str, list[np.ndarray]] = {name: [] for name in robots.reward_names}
         kept_object, unspilled = [], []
         for episode in range(episodes):
             try:
@@ -272,6 +276,7 @@ def evaluate(
             fell = np.zeros(num_envs, dtype=bool)
             moved, earned, alive_for = np.zeros(num_envs), np.zeros(num_envs), np.zeros(num_envs)
             dropped, spilled = np.zeros(num_envs, dtype=bool), np.zeros(num_envs, dtype=bool)
+            earned_by_term = {name: np.zeros(num_envs) for name in term_returns if by_term}
             target.append(float(robots.commands.values[:, 0].mean()))
             for _ in range(steps):
                 obs, rewards, terminations, _, infos = env.step(policy(obs))
@@ -279,6 +284,8 @@ def evaluate(
                 alive = ~fell
                 moved += np.where(alive, info["forward_velocity"], 0.0)
                 earned += np.where(alive, reward, 0.0)
+                for name, sums in earned_by_term.items():
+                    sums += np.where(alive, info["reward_terms"][name], 0.0)
                 alive_for += alive
                 if holds:  # while the robot is up: after a fall the env starts its next episode
                     dropped |= alive & info["dropped"]
@@ -286,6 +293,8 @@ def evaluate(
                 fell |= terminated
             velocity.append(moved)
             returns.append(earned)
+            for name, sums in earned_by_term.items():
+                term_returns[name].append(sums)
             alive_steps.append(alive_for)
             upright.append(~fell)
             kept_object.append(~dropped)
@@ -302,6 +311,13 @@ def evaluate(
         "episode_return": float(earned.mean()),
         "episode_return_ci95": ci95(earned),
     }
+    if by_term:
+        result.update(
+            {
+                f"return_{name}": float(np.concatenate(sums).mean())
+                for name, sums in term_returns.items()
+            }
+        )
     if holds:
         result.update(_rate("object_held_rate", np.concatenate(kept_object)))
         if robots.config.held_object.spill_tilt is not None:

@@ -165,6 +165,19 @@ def test_evaluation_over_episodes_with_a_broken_motor(finished_run):
     assert all(broken[f"{k}_ci95"] >= 0 for k in ("forward_velocity", "survival_rate"))
 
 
+def test_the_return_by_term_adds_up_to_the_return(finished_run):
+    run = load_run(finished_run("ppo"))
+    unclipped = {"rewards": {"only_positive": False}}  # clipping would break the sum
+    measured = evaluate(run, num_envs=4, seconds=1.0, by_term=True, **unclipped)
+    by_term = {k: v for k, v in measured.items() if k.startswith("return_")}
+    assert sorted(by_term) == sorted(
+        f"return_{name}" for name in run.make_env(1, view="robots").reward_names
+    )
+    assert sum(by_term.values()) == pytest.approx(measured["episode_return"], rel=1e-9)
+    assert measured["return_tracking_lin_vel"] > 0 > measured["return_torques"]
+    assert "return_torques" not in evaluate(run, num_envs=4, seconds=1.0)
+
+
 def test_eval_cli_breaks_a_motor_and_reports_it(finished_run, capsys):
     run = str(finished_run("demos"))
     args = ["eval", run, "--num-envs", "2", "--episodes", "2", "--json"]
