@@ -1,7 +1,8 @@
 """N robots stepped together in C threads with `mujoco.rollout`, no Python loop over robots.
 
 The whole batch lives in one array of MuJoCo physics states [N, nstate]; each control step is
-one rollout call of `substeps` physics steps with the control held. Domain randomization of
+one rollout call of `substeps` physics steps with the control held (a single robot calls
+`mj_step` itself: the same physics without the rollout's set-up). Domain randomization of
 model fields (friction, added mass) uses a few model variants that robots are assigned to.
 Which equality constraints are active (a stuck motor, a hand's grip on an object) is per robot:
 rollout sets it with every control, as MuJoCo's physics state does not carry it.
