@@ -90,15 +90,23 @@ def draw(paths: list[Path], figure_path: Path) -> None:
     rows = -(-len(paths) // columns)
     figure = Figure(figsize=(4 * columns, 3.3 * rows), layout="constrained")
     axes = figure.subplots(rows, columns, squeeze=False, sharey=True).ravel()
-    for axis, path in zip(axes, paths, strict=False):
-        levels, table = relative_table(path)
+    sweeps = [(path, *relative_table(path)) for path in paths]
+    # one colour per policy in every panel, whichever policies a sweep has
+    labels = sorted({label for _, _, table in sweeps for label in table})
+    colors = {label: f"C{i}" for i, label in enumerate(labels)}
+    for axis, (path, levels, table) in zip(axes, sweeps, strict=False):
         for label in sorted(table):
             values = [np.asarray(table[label][level]["relative"]) for level in levels]
             if any(len(v) == 0 for v in values):
                 continue
-            axis.plot(levels, [v.mean() for v in values], marker="o", label=label)
+            color = colors[label]
+            axis.plot(levels, [v.mean() for v in values], marker="o", label=label, color=color)
             axis.fill_between(
-                levels, [v.min() for v in values], [v.max() for v in values], alpha=0.15
+                levels,
+                [v.min() for v in values],
+                [v.max() for v in values],
+                alpha=0.15,
+                color=color,
             )
         axis.set(title=path.name, xlabel="level", ylabel="return / unbroken return")
         axis.grid(alpha=0.3)
