@@ -7,9 +7,12 @@ belongs to branch i; a mask [b, n] multiplies each branch's outputs (`DemosActor
 - Branch level: branch i's outputs on the motors of branch j (those that are not also i's own)
   are removed when C_ij / C_jj < eta.
 - Motor level, for motors on several branches: branch i's output on such a motor m is removed
-  when S_im / S_m < eta', S_m = sum_k S_km being all the influence on m. (The paper writes
-  S_j without defining it; the sum is our reading.) The strongest of the motor's own branches
-  always keeps it, so that no motor is left without a policy.
+  when S_im / S_m < eta', S_m = sum of S_km over the branches k that own m (the paper's
+  "connection strength from the motor's own branches"). The owners' shares of S_m add up to
+  1, so with eta' <= 1 / (its owners) some owner always keeps the motor; a larger eta' that
+  would leave a motor without any policy is refused.
+- By hand (`cut_connections`): any list of connections i -> j, for masks that no threshold
+  gives (the paper's subsets, an ablation of one connection).
 
 What remains falls apart into independent subsets: the connected components of the branches,
 two branches being connected when both keep an output on one motor (they drive it together).
@@ -64,29 +67,48 @@ def decouple(
     if eta < 0 or (eta_motor is not None and eta_motor < 0):
         raise ValueError(f"thresholds must be >= 0, got eta {eta}, eta_motor {eta_motor}")
     owned = membership > 0
-    mask = torch.ones_like(membership) if mask is None else mask.clone()
     branches = membership.shape[0]
-    removed = []
-    for i in range(branches):
-        for j in range(branches):
-            if i != j and float(relative[i, j]) < eta:
-                off_branch = owned[j] & ~owned[i]
-                if off_branch.any():
-                    mask[i, off_branch] = 0.0
-                    removed.append((i, j))
+    weak = [
+        (i, j)
+        for i in range(branches)
+        for j in range(branches)
+        if i != j and float(relative[i, j]) < eta and (owned[j] & ~owned[i]).any()
+    ]
+    mask = cut_connections(membership, weak, mask)
     removed_motors = []
     if motor is not None and eta_motor is not None:
-        shared = torch.nonzero(owned.sum(dim=0) > 1).flatten().tolist()
-        for m in shared:
-            total = float(motor[:, m].sum())
-            owners = torch.nonzero(owned[:, m]).flatten()
-            keeper = int(owners[motor[owners, m].argmax()])
+        for m in torch.nonzero(owned.sum(dim=0) > 1).flatten().tolist():
+            own_total = float(motor[owned[:, m], m].sum())
             for i in range(branches):
-                weak = total > 0 and float(motor[i, m]) / total < eta_motor
-                if weak and i != keeper and mask[i, m] > 0:
+                if own_total > 0 and float(motor[i, m]) / own_total < eta_motor and mask[i, m] > 0:
                     mask[i, m] = 0.0
                     removed_motors.append((i, m))
-    return Decoupling(mask, removed, removed_motors, independent_subsets(mask))
+            if not (mask[owned[:, m], m] > 0).any():
+                raise ValueError(
+                    f"eta_motor {eta_motor} removes every owner's output on motor {m}; with "
+                    f"{int(owned[:, m].sum())} owners it must be at most "
+                    f"{1 / int(owned[:, m].sum()):.3g}"
+                )
+    return Decoupling(mask, weak, removed_motors, independent_subsets(mask))
+
+
+def cut_connections(
+    membership: torch.Tensor,
+    connections: Sequence[tuple[int, int]],
+    mask: torch.Tensor | None = None,
+) -> torch.Tensor:
+    """The mask [b, n] with every connection i -> j in `connections` removed: branch i's
+    outputs on branch j's motors that are not also i's own are zeroed, on top of `mask`
+    (default: all kept).
+
+    Raises ValueError for a branch's connection to itself (its own outputs are never cut)."""
+    owned = membership > 0
+    mask = torch.ones_like(membership) if mask is None else mask.clone()
+    for i, j in connections:
+        if i == j:
+            raise ValueError(f"branch {i}'s outputs on its own motors cannot be cut")
+        mask[i, owned[j] & ~owned[i]] = 0.0
+    return mask
 
 
 def independent_subsets(mask: torch.Tensor) -> list[list[int]]:

@@ -206,6 +206,7 @@ def eval_command(args: argparse.Namespace) -> None:
         seed=args.seed,
         terrain_level=args.terrain_level,
         episodes=args.episodes,
+        by_term=args.by_term,
         **broken,
     )
     result = {
@@ -346,13 +347,29 @@ def decouple_command(args: argparse.Namespace) -> None:
     from mademos.decoupling import decouple_run
 
     record = decouple_run(
-        args.run_dir, args.eta, args.eta_motor, args.num_envs, args.steps, args.seed
+        args.run_dir,
+        args.eta,
+        args.eta_motor,
+        args.num_envs,
+        args.steps,
+        args.seed,
+        criterion=args.criterion,
+        max_loss=args.max_loss,
+        cut=args.cut,
+        keep=args.keep,
     )
     if args.json:
         print(json.dumps(record, indent=2))
         return
+    for cost in record["connection_costs"] or []:
+        print(
+            f"  {cost['from']}->{cost['to']}: cut alone, the return drops by "
+            f"{cost['return_lost']:.3f} ± {cost['return_lost_ci95']:.3f} "
+            f"({100 * cost['fraction_lost']:.1f}%)"
+        )
+    rule = f"eta {record['eta']}" if record["rule"] == "strength" else record["rule"]
     print(
-        f"eta {record['eta']}: removed {len(record['removed'])} of "
+        f"{rule}: removed {len(record['removed'])} of "
         f"{len(record['branches']) * (len(record['branches']) - 1)} branch connections"
         + (
             f" and {len(record['removed_motors'])} shared-motor outputs"
@@ -664,6 +681,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--episodes", type=positive_int, default=1, help="episodes of all robots"
     )
     add_malfunction_arguments(evaluation)
+    evaluation.add_argument(
+        "--by-term", action="store_true", help="also the return of each reward term"
+    )
     evaluation.add_argument("--json", action="store_true", help="print the report as JSON")
     evaluation.set_defaults(run=eval_command)
 
@@ -685,6 +705,29 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="ETA",
         help="also remove branch i's output on a motor several branches share where "
         "S_im / sum_k S_km < ETA (the paper's motor level)",
+    )
+    decoupling.add_argument(
+        "--criterion",
+        choices=["strength", "ablation"],
+        default="strength",
+        help="strength: the paper's C_ij / C_jj < ETA; ablation: cut each connection whose "
+        "removal alone costs less than --max-loss of the return (one evaluation per connection)",
+    )
+    decoupling.add_argument(
+        "--max-loss",
+        type=float,
+        default=0.01,
+        metavar="FRACTION",
+        help="the ablation criterion's largest cost of one cut, as a fraction of the return",
+    )
+    by_hand = decoupling.add_mutually_exclusive_group()
+    by_hand.add_argument(
+        "--cut", metavar="A->B,...", help="cut exactly these connections (no criterion)"
+    )
+    by_hand.add_argument(
+        "--keep",
+        metavar="A->B,...",
+        help="keep only these connections between branches and cut every other ('' cuts all)",
     )
     decoupling.add_argument("--num-envs", type=positive_int, default=64, help="robots measured")
     decoupling.add_argument(

@@ -1,6 +1,14 @@
 """`mademos decouple`: measure a DEMOS run's connection strengths on fresh deterministic
-rollouts of its final policy, cut the weak connections, and write the decoupled policy into
-the run (`checkpoints/decoupled.pt`, `decoupling.json`, `plots/decoupling.png`).
+rollouts of its final policy, cut connections, and write the decoupled policy into the run
+(`checkpoints/decoupled.pt`, `decoupling.json`, `plots/decoupling.png`).
+
+Which connections go, by one of three rules:
+
+- `strength` (the paper's): every i -> j with C_ij / C_jj < eta.
+- `ablation`: every i -> j whose removal alone costs less than `max_loss` of the return, each
+  connection's cost measured by a deterministic evaluation with only it cut, paired robot by
+  robot with the uncut policy's (same seed, same starts).
+- by hand: `cut` the listed connections, or `keep` only the listed ones between branches.
 
 Shapes: N robots, b branches, n motors.
 """
@@ -16,15 +24,23 @@ import numpy as np
 import torch
 
 from mademos.algos.acceleration import torch_threads
-from mademos.algos.decoupling import decouple, subset_names
+from mademos.algos.decoupling import (
+    Decoupling,
+    cut_connections,
+    decouple,
+    independent_subsets,
+    subset_names,
+)
 from mademos.algos.demos import ConnectionMeter, relative_strength
 from mademos.algos.registry import algorithm
 from mademos.errors import MademosError
-from mademos.run import POLICY_THREADS, LoadedRun, load_run
+from mademos.run import POLICY_THREADS, LoadedRun, ci95, evaluate, load_run
 from mademos.training import checkpoint as checkpoints
 from mademos.training.atomic import atomic_open
 from mademos.training.plots import decoupling_heatmap
 from mademos.training.run_dir import DECOUPLED, RunDir
+
+CRITERIA = ("strength", "ablation")
 
 
 @dataclass
@@ -60,6 +76,65 @@ def measure_connections(
     return Measurement(meter.strength(), meter.motor(), motors)
 
 
+def parse_connections(text: str, agents: list[str], where: str) -> list[tuple[int, int]]:
+    """`A->B,C->D` as branch index pairs; a clear error (naming `where`) for a malformed item,
+    an unknown branch or a branch's connection to itself."""
+    pairs = []
+    for item in text.split(","):
+        source, arrow, target = item.strip().partition("->")
+        if not arrow or not source or not target:
+            raise MademosError(f"{where}: '{item}' is not a connection FROM->TO")
+        for name in (source, target):
+            if name not in agents:
+                raise MademosError(
+                    f"{where}: unknown branch '{name}' in '{item}'; branches: {', '.join(agents)}"
+                )
+        if source == target:
+            raise MademosError(f"{where}: '{item}' is a branch's own outputs, which stay")
+        pairs.append((agents.index(source), agents.index(target)))
+    return pairs
+
+
+def connection_costs(
+    run: LoadedRun, num_envs: int = 64, steps: int | None = None, seed: int = 1
+) -> list[dict[str, Any]]:
+    """What each connection contributes: for every connection i -> j the run's mask still
+    keeps, the return of a deterministic evaluation with only that connection cut, and the
+    return lost against the uncut policy's evaluation (robot by robot on the same starts)
+    with its 95% half-width. Restores the run's mask."""
+    actor = run.actor_critic.actor
+    kept_mask = actor.mask.clone()
+    owned = actor.branch_motors > 0
+    agents = list(actor.agents)
+
+    def returns() -> np.ndarray:
+        measured = evaluate(run, num_envs, seed=seed, steps=steps, per_robot=True)
+        return np.asarray(measured["episode_returns"])
+
+    whole = returns()
+    costs = []
+    try:
+        for i, source in enumerate(agents):
+            for j, target in enumerate(agents):
+                off_branch = owned[j] & ~owned[i]
+                if i == j or not (kept_mask[i, off_branch] > 0).any():
+                    continue
+                actor.mask.copy_(cut_connections(actor.branch_motors, [(i, j)], kept_mask))
+                lost = whole - returns()
+                costs.append(
+                    {
+                        "from": source,
+                        "to": target,
+                        "return_lost": float(lost.mean()),
+                        "return_lost_ci95": ci95(lost),
+                        "fraction_lost": float(lost.mean() / max(abs(whole.mean()), 1e-9)),
+                    }
+                )
+    finally:
+        actor.mask.copy_(kept_mask)
+    return costs
+
+
 def decouple_run(
     run_dir: str | Path,
     eta: float | None = None,
@@ -67,6 +142,10 @@ def decouple_run(
     num_envs: int = 64,
     steps: int | None = None,
     seed: int = 1,
+    criterion: str = "strength",
+    max_loss: float = 0.01,
+    cut: str | None = None,
+    keep: str | None = None,
 ) -> dict[str, Any]:
     """Decouples the run's last checkpoint and writes the result into the run; returns the
     record (also saved as decoupling.json and inside the decoupled checkpoint).
@@ -76,8 +155,24 @@ def decouple_run(
             `connection_threshold`, the paper's 0.04).
         eta_motor: the motor-level threshold on S_im / S_m for motors on several branches
             (None: no motor-level rule).
+        steps: control steps of each measuring rollout and evaluation (default: one episode).
+        criterion: `strength` (the paper's eta rule) or `ablation` (cut what costs less than
+            `max_loss` of the return, each connection measured alone).
+        max_loss: the ablation criterion's largest fraction of the return a cut may cost.
+        cut: `A->B,...`: cut exactly these connections instead of a criterion.
+        keep: `A->B,...`: keep only these connections between branches, cut all others.
     """
     files = RunDir(run_dir)
+    if sum(x is not None for x in (cut, keep)) + (criterion != "strength") > 1:
+        raise MademosError("decouple: give one of --cut, --keep or --criterion ablation")
+    if criterion not in CRITERIA:
+        raise MademosError(f"decouple: criterion must be one of {', '.join(CRITERIA)}")
+    if (cut is not None or keep is not None) and (eta is not None or eta_motor is not None):
+        raise MademosError("decouple: --cut and --keep make the mask by hand; drop --eta")
+    if not 0 <= max_loss < 1:
+        raise MademosError(
+            f"decouple: max_loss is a fraction of the return in [0, 1), got {max_loss}"
+        )
     run = load_run(run_dir)
     if not algorithm(run.config.algo).measures_connections:
         raise MademosError(
@@ -89,22 +184,47 @@ def decouple_run(
         raise MademosError(f"decouple: thresholds must be >= 0, got eta {eta}, motor {eta_motor}")
     measured = measure_connections(run, num_envs, steps, seed)
     actor = run.actor_critic.actor
+    agents, motors = list(actor.agents), measured.motors
     relative = relative_strength(measured.strength)
-    result = decouple(
-        relative, actor.branch_motors, eta, measured.motor, eta_motor, mask=actor.mask
-    )
-    agents, motors = actor.agents, measured.motors
+    costs = None
+    if cut is not None or keep is not None:
+        result = _by_hand(actor.branch_motors, actor.mask, agents, cut, keep)
+    elif criterion == "ablation":
+        costs = connection_costs(run, num_envs, steps, seed)
+        cheap = [
+            (agents.index(c["from"]), agents.index(c["to"]))
+            for c in costs
+            if c["fraction_lost"] < max_loss
+        ]
+        mask = cut_connections(actor.branch_motors, cheap, actor.mask)
+        result = Decoupling(mask, cheap, [], independent_subsets(mask))
+    else:
+        try:
+            result = decouple(
+                relative, actor.branch_motors, eta, measured.motor, eta_motor, mask=actor.mask
+            )
+        except ValueError as err:
+            raise MademosError(f"decouple {files.path}: {err}") from err
+    rule = "cut" if cut is not None else "keep" if keep is not None else criterion
+    shared = (actor.branch_motors.sum(dim=0) > 1).nonzero().flatten().tolist()
     record = {
-        "eta": eta,
+        "rule": rule,
+        "eta": eta if rule == "strength" else None,
         "eta_motor": eta_motor,
+        "max_loss": max_loss if rule == "ablation" else None,
         "num_envs": num_envs,
         "steps": steps,
         "seed": seed,
         "iteration": run.checkpoint["iteration"],
         "env_steps": run.checkpoint["env_steps"],
-        "branches": list(agents),
+        "branches": agents,
         "relative_strength": relative.tolist(),
         "strength": measured.strength.tolist(),
+        "motor_strength": {
+            motors[m]: {a: float(measured.motor[i, m]) for i, a in enumerate(agents)}
+            for m in shared
+        },
+        "connection_costs": costs,
         "removed": [[agents[i], agents[j]] for i, j in result.removed],
         "removed_motors": [[agents[i], motors[m]] for i, m in result.removed_motors],
         "subsets": subset_names(result.subsets, agents),
@@ -125,3 +245,26 @@ def decouple_run(
         files.plot("decoupling.png"),
     )
     return record
+
+
+def _by_hand(
+    membership: torch.Tensor,
+    mask: torch.Tensor,
+    agents: list[str],
+    cut: str | None,
+    keep: str | None,
+) -> Decoupling:
+    """The decoupling that cuts the connections listed in `cut`, or all but those in `keep`."""
+    if cut is not None:
+        removed = parse_connections(cut, agents, "--cut")
+    else:
+        kept = set(parse_connections(keep, agents, "--keep")) if keep else set()
+        owned = membership > 0
+        removed = [
+            (i, j)
+            for i in range(len(agents))
+            for j in range(len(agents))
+            if i != j and (i, j) not in kept and (owned[j] & ~owned[i]).any()
+        ]
+    new_mask = cut_connections(membership, removed, mask)
+    return Decoupling(new_mask, removed, [], independent_subsets(new_mask))

@@ -238,8 +238,10 @@ def evaluate(
     make_policy: Callable[[BatchedMultiAgentEnv], Callable[[Observations], Observations]]
     | None = None,
     by_term: bool = False,
+    steps: int | None = None,
+    per_robot: bool = False,
     **env_overrides: Any,
-) -> dict[str, float]:
+) -> dict[str, Any]:
     """Runs the deterministic policy for `episodes` episodes (or `seconds` each) of
     `num_envs` robots, started on the curriculum's starting rows or, with `terrain_level`,
     all on that row; episode k resets with seed `seed + k`. `env_overrides` change the env
@@ -254,7 +256,9 @@ def evaluate(
     env with a held object, also the fraction of robot-episodes that end (or fall) with the
     object still held, `object_held_rate`, and, for an object that can spill, `spill_rate`.
     With `by_term`, also `return_<term>`: the mean return of each weighted reward term (they
-    add up to the return unless the summed reward was clipped at zero).
+    add up to the return unless the summed reward was clipped at zero). `steps` control steps
+    replace `seconds`. With `per_robot`, also `episode_returns`, the [episodes * N] returns
+    robot-episode by robot-episode (for paired comparisons of two policies on the same starts).
     """
     # the multi-agent view the run trained in: it reports what an env with `last_action: own`
     # observes
@@ -264,7 +268,8 @@ def evaluate(
     try:
         policy = run.policy if make_policy is None else make_policy(env)
         options = None if terrain_level is None else {"terrain_level": terrain_level}
-        steps = robots.max_episode_steps if seconds is None else round(seconds / robots.dt)
+        if steps is None:
+            steps = robots.max_episode_steps if seconds is None else round(seconds / robots.dt)
         velocity, returns, alive_steps, upright, target = [], [], [], [], []
         term_returns: dict[str, list[np.ndarray]] = {name: [] for name in robots.reward_names}
         kept_object, unspilled = [], []
@@ -318,6 +323,8 @@ def evaluate(
                 for name, sums in term_returns.items()
             }
         )
+    if per_robot:
+        result["episode_returns"] = earned.tolist()
     if holds:
         result.update(_rate("object_held_rate", np.concatenate(kept_object)))
         if robots.config.held_object.spill_tilt is not None:

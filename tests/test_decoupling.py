@@ -92,9 +92,54 @@ def test_the_cli_prints_the_subsets(demos_run, capsys):
     assert "subset 4: RR_leg" in out
 
 
+def test_keep_nothing_cuts_every_connection_and_cut_cuts_exactly_the_listed(demos_run):
+    alone = decouple_run(demos_run, keep="", **QUICK)
+    assert alone["rule"] == "keep" and alone["subsets"] == [[leg] for leg in LEGS]
+    assert len(alone["removed"]) == 12 and alone["eta"] is None
+    fronts = decouple_run(demos_run, keep="FL_leg->FR_leg,FR_leg->FL_leg", **QUICK)
+    assert fronts["subsets"] == [["FL_leg", "FR_leg"], ["RL_leg"], ["RR_leg"]]
+    one = decouple_run(demos_run, cut="RL_leg->RR_leg", **QUICK)
+    assert one["removed"] == [["RL_leg", "RR_leg"]] and one["subsets"] == [LEGS]
+    mask = np.asarray(one["mask"])
+    assert np.count_nonzero(mask == 0) == 3 and np.all(mask[2, 9:12] == 0)
+    assert load_run(demos_run, "decoupled").decoupling["rule"] == "cut"
+
+
+def test_the_ablation_criterion_cuts_what_costs_less_than_its_bar(demos_run, capsys):
+    record = decouple_run(demos_run, criterion="ablation", max_loss=0.0, **QUICK)
+    costs = record["connection_costs"]
+    assert len(costs) == 12 and record["rule"] == "ablation" and record["max_loss"] == 0.0
+    cheap = [[c["from"], c["to"]] for c in costs if c["fraction_lost"] < 0.0]
+    assert record["removed"] == cheap  # only cuts that raised the return
+    # a connection's cost is exactly what evaluating the policy with it cut shows
+    cost = costs[5]
+    run = load_run(demos_run)
+    whole = evaluate(run, 4, steps=20, per_robot=True)["episode_return"]
+    decouple_run(demos_run, cut=f"{cost['from']}->{cost['to']}", **QUICK)
+    cut = evaluate(load_run(demos_run, "decoupled"), 4, steps=20)["episode_return"]
+    assert whole - cut == pytest.approx(cost["return_lost"], abs=1e-6)
+    most = decouple_run(demos_run, criterion="ablation", max_loss=0.5, **QUICK)
+    assert most["removed"] == [
+        [c["from"], c["to"]] for c in most["connection_costs"] if c["fraction_lost"] < 0.5
+    ]
+    args = ["decouple", str(demos_run), "--criterion", "ablation", "--num-envs", "4"]
+    assert main([*args, "--steps", "5"]) == 0
+    out = capsys.readouterr().out
+    assert "FL_leg->FR_leg: cut alone, the return drops by" in out and "ablation: removed" in out
+
+
 @pytest.mark.parametrize(
     ("args", "message"),
     [
+        (
+            ["--cut", "FL_leg->arm"],
+            "--cut: unknown branch 'arm' in 'FL_leg->arm'; branches: FL_leg",
+        ),
+        (["--keep", "FL_leg->FL_leg"], "--keep: 'FL_leg->FL_leg' is a branch's own outputs"),
+        (["--cut", "FL_leg-RL_leg"], "--cut: 'FL_leg-RL_leg' is not a connection FROM->TO"),
+        (["--cut", "FL_leg->RL_leg", "--eta", "0.1"], "make the mask by hand; drop --eta"),
+        (["--keep", "", "--criterion", "ablation"], "give one of --cut, --keep or --criterion"),
+        (["--criterion", "ablation", "--max-loss", "1.5"], "max_loss is a fraction"),
         (["--eta", "-0.1"], "thresholds must be >= 0"),
         (["--eta-motor", "-1"], "thresholds must be >= 0"),
     ],
@@ -130,10 +175,32 @@ def test_the_motor_level_rule_on_a_shared_motor(tmp_path):
     trainer.close()
     joined = decouple_run(tmp_path / "run", eta=1e9, **QUICK)
     assert joined["removed_motors"] == [] and ["FL_leg", "FR_leg"] in joined["subsets"]
-    split = decouple_run(tmp_path / "run", eta=1e9, eta_motor=0.9, **QUICK)
-    ((cut, motor),) = split["removed_motors"]  # the weaker front leg; the stronger keeps it
-    assert motor == "FR_hip_joint" and cut in ("FL_leg", "FR_leg")
+    # the paper's S_j: the shares of the motor's own two branches, which add up to 1
+    strength = joined["motor_strength"]["FR_hip_joint"]
+    shares = {leg: strength[leg] / (strength["FL_leg"] + strength["FR_leg"]) for leg in strength}
+    weaker = min(("FL_leg", "FR_leg"), key=shares.get)
+    assert shares["FL_leg"] + shares["FR_leg"] == pytest.approx(1.0)
+    split = decouple_run(tmp_path / "run", eta=1e9, eta_motor=0.5, **QUICK)  # between them
+    assert split["removed_motors"] == [[weaker, "FR_hip_joint"]]  # the stronger keeps it
     assert split["subsets"] == [[leg] for leg in LEGS]  # no motor driven by two branches
+    # an eta' over the stronger owner's share would leave the motor without a policy
+    assert (
+        main(
+            [
+                "decouple",
+                str(tmp_path / "run"),
+                "--eta",
+                "1e9",
+                "--eta-motor",
+                "0.999",
+                "--num-envs",
+                "4",
+                "--steps",
+                "20",
+            ]
+        )
+        == 2
+    )
 
 
 def test_decoupling_during_training_keeps_removed_outputs_zero_and_without_gradient(tmp_path):

@@ -6,7 +6,12 @@ from __future__ import annotations
 import pytest
 import torch
 
-from mademos.algos.decoupling import decouple, independent_subsets, subset_names
+from mademos.algos.decoupling import (
+    cut_connections,
+    decouple,
+    independent_subsets,
+    subset_names,
+)
 from mademos.algos.demos import connection_strength, relative_strength
 
 # four branches of one motor each (motor i belongs to branch i)
@@ -69,9 +74,42 @@ def test_the_motor_level_rule_cuts_a_weak_output_on_a_shared_motor():
     assert result.subsets == [[0], [1]]  # no motor in common any more
     kept = decouple(relative, membership, eta=0.04, motor=motor, eta_motor=0.005)
     assert kept.removed_motors == [] and kept.subsets == [[0, 1]]
-    # however large eta', the strongest owner keeps a shared motor
-    alone = decouple(relative, membership, eta=0.04, motor=motor, eta_motor=1e9)
-    assert alone.removed_motors == [(0, 1)] and alone.mask[1, 1] == 1.0
+    # an eta' that would leave motor 1 with no owner's output is refused
+    with pytest.raises(ValueError, match="removes every owner's output on motor 1"):
+        decouple(relative, membership, eta=0.04, motor=motor, eta_motor=0.995)
+
+
+def test_the_motor_level_share_is_of_the_motors_own_branches_only():
+    """The paper's S_j sums over the branches that own motor j: a strong output of a
+    non-owner on a shared motor does not dilute the owners' shares."""
+    membership = torch.tensor([[1.0, 1.0, 0.0, 0.0], [0.0, 1.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
+    motor = torch.tensor([[1.0, 0.3, 0.0, 0.0], [0.0, 0.7, 1.0, 0.0], [0.0, 9.0, 0.0, 1.0]])
+    relative = torch.ones(3, 3)  # the branch rule keeps everything
+    result = decouple(relative, membership, eta=0.04, motor=motor, eta_motor=0.25)
+    # shares of motor 1 among its owners 0 and 1: 0.3 and 0.7, both kept; over all three
+    # branches they would be 0.03 and 0.07, and both owners would go; the non-owner's 9.0 is 30
+    # times the owners' 0.3 + 0.7 and stays
+    assert result.removed_motors == []
+    cut = decouple(relative, membership, eta=0.04, motor=motor, eta_motor=0.35)
+    assert cut.removed_motors == [(0, 1)] and cut.mask[1, 1] == 1.0 and cut.mask[2, 1] == 1.0
+
+
+def test_connections_cut_by_hand():
+    mask = cut_connections(FOUR, [(0, 1), (2, 3)])
+    expected = torch.ones(4, 4)
+    expected[0, 1] = expected[2, 3] = 0.0
+    assert torch.equal(mask, expected)
+    assert independent_subsets(cut_connections(FOUR, [(0, 1), (1, 0)], mask=FOUR)) == [
+        [0],
+        [1],
+        [2],
+        [3],
+    ]
+    # a shared motor stays with the branch that owns it
+    shared = torch.tensor([[1.0, 1.0, 0.0], [0.0, 1.0, 1.0]])
+    assert cut_connections(shared, [(0, 1)]).tolist() == [[1.0, 1.0, 0.0], [1.0, 1.0, 1.0]]
+    with pytest.raises(ValueError, match="own motors cannot be cut"):
+        cut_connections(FOUR, [(2, 2)])
 
 
 def test_decoupling_builds_on_an_earlier_mask():
