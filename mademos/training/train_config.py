@@ -179,7 +179,8 @@ class TrainConfig:
             weak (paper: 0.04); drawn in the connection-strength plot.
         decouple_at: demos only: at this many env steps, cut the connections weaker than
             `connection_threshold` over that iteration's rollout and train on with the mask
-            fixed (Algorithm 1's removal during training); 0: never.
+            fixed (our variant; the paper's Algorithm 1 removes after training, as
+            `mademos decouple` does); 0: never.
         init: start from another run's policy, with branches frozen or afresh.
         record: what trained the run.
     """
