@@ -1,7 +1,7 @@
 """DEMOS: the decentralization objective and connection strengths (paper, Methods).
 
-What DEMOS adds to PPO is here and in `actors.DemosActor`; its entry in `registry.py` joins
-them to the trainer.
+What DEMOS adds to PPO is here (its settings, `DemosConfig`, and its loss term) and in
+`actors.DemosActor`; its entry in `registry.py` joins them to the trainer.
 
 Shapes: B samples, b branches, n motors. `outputs` are the branch policies' outputs
 pi_i(o_i) [B, b, n]; `membership` is [b, n] with 1 where motor m belongs to branch i.
@@ -10,15 +10,52 @@ pi_i(o_i) [B, b, n]; `membership` is [b, n] with 1 where motor m belongs to bran
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import partial
 from typing import TYPE_CHECKING
 
 import torch
 
+from mademos.algos.ppo import ExtraLoss
+
 if TYPE_CHECKING:
     from mademos.algos.actors import DemosActor
-    from mademos.algos.ppo import PPOConfig
 
 EPS = 1e-8  # keeps the gradient of the p-norm finite at zero
+
+
+@dataclass
+class DemosConfig:
+    """DEMOS's settings: `demos.*` in a demos run's config, refused in any other.
+
+    Attributes:
+        weight: lambda, the weight of J_de in J = J_RL + lambda J_de (paper: 0.01); 0 trains
+            the branch policies with PPO alone.
+        p: the p of J_de's L-p norm and of the connection strengths C_ij. The paper says
+            "L-P norm" and gives no p; 2 is our choice.
+        threshold: eta: a connection i -> j is weak when C_ij / C_jj < eta (paper: 0.04).
+            `mademos decouple` cuts them, and the connection-strength plot draws the line.
+        decouple_at: at this many env steps, cut the weak connections over that iteration's
+            rollout and train on with the mask fixed (our variant; the paper's Algorithm 1
+            removes after training, as `mademos decouple` does); 0: never.
+    """
+
+    weight: float = 0.01
+    p: float = 2.0
+    threshold: float = 0.04
+    decouple_at: int = 0
+
+    def __post_init__(self):
+        if self.weight < 0 or self.p < 1:
+            raise ValueError(f"demos.weight must be >= 0 and demos.p >= 1, got {self}")
+        if self.threshold < 0:
+            raise ValueError(f"demos.threshold must be >= 0, got {self.threshold}")
+        if self.decouple_at < 0:
+            raise ValueError(f"demos.decouple_at must be >= 0 env steps, got {self.decouple_at}")
+
+    def extra_loss(self) -> ExtraLoss:
+        """lambda J_de, PPO's extra term."""
+        return ExtraLoss("decentralization", self.weight, partial(decentralization_term, p=self.p))
 
 
 def lp_norm(x: torch.Tensor, p: float, dim: int) -> torch.Tensor:
@@ -27,7 +64,7 @@ def lp_norm(x: torch.Tensor, p: float, dim: int) -> torch.Tensor:
 
 
 def decentralization_loss(
-    outputs: torch.Tensor, membership: torch.Tensor, p: float = 2.0
+    outputs: torch.Tensor, membership: torch.Tensor, p: float
 ) -> torch.Tensor:
     """J_de: for each branch the L-p norm of its outputs on motors outside the branch, summed
     over branches and averaged over the batch. Scalar; its gradient reaches only off-branch
@@ -37,17 +74,15 @@ def decentralization_loss(
 
 
 def decentralization_term(
-    actor: DemosActor, obs: torch.Tensor, config: PPOConfig
+    actor: DemosActor, obs: torch.Tensor, p: float
 ) -> tuple[torch.Tensor, torch.Tensor]:
-    """DEMOS's extra PPO term: the action mean [B, n] and J_de (scalar) from one pass of the
-    branch policies over normalized observations [B, D]."""
+    """DEMOS's extra PPO term: the action mean [B, n] and J_de (scalar, L-`p` norms) from one
+    pass of the branch policies over normalized observations [B, D]."""
     outputs = actor.branch_outputs(obs).float()
-    return outputs.sum(dim=1), decentralization_loss(outputs, actor.branch_motors, config.demos_p)
+    return outputs.sum(dim=1), decentralization_loss(outputs, actor.branch_motors, p)
 
 
-def connection_strength(
-    outputs: torch.Tensor, membership: torch.Tensor, p: float = 2.0
-) -> torch.Tensor:
+def connection_strength(outputs: torch.Tensor, membership: torch.Tensor, p: float) -> torch.Tensor:
     """C [b, b]: C_ij = batch mean of the L-p norm of branch i's outputs on branch j's motors."""
     # membership is 0/1, so summing |x|^p over j's motors is a product with its transpose
     on_j = outputs.abs().pow(p) @ membership.T  # [B, i, j]
@@ -81,7 +116,7 @@ class ConnectionMeter:
         p: the p of the L-p norms.
     """
 
-    def __init__(self, membership: torch.Tensor, p: float = 2.0):
+    def __init__(self, membership: torch.Tensor, p: float):
         self.membership, self.p = membership, p
         self.reset()
 

@@ -38,8 +38,6 @@ class PPOConfig:
         desired_kl: target KL of the adaptive learning rate (0: fixed learning rate).
         max_grad_norm: gradient-norm clip.
         init_std: initial action standard deviation.
-        demos_lambda: weight of the decentralization objective J_de (demos only).
-        demos_p: the p of its L-p norm.
         ratio: the surrogate's probability ratio: `joint` (one over the robot's whole action),
             `per_agent` (one per agent over its own action, each clipped: MAPPO as Yu et al.
             define it) or `auto`, the algorithm's (per_agent for mappo, joint for ppo and
@@ -59,8 +57,6 @@ class PPOConfig:
     desired_kl: float = 0.01
     max_grad_norm: float = 1.0
     init_std: float = 1.0
-    demos_lambda: float = 0.01
-    demos_p: float = 2.0
     ratio: str = "auto"
 
     def __post_init__(self):
@@ -72,27 +68,26 @@ class PPOConfig:
             raise ValueError("gamma must be in (0, 1] and lam in [0, 1]")
         if self.clip <= 0 or self.max_grad_norm <= 0 or self.init_std <= 0:
             raise ValueError("clip, max_grad_norm and init_std must be positive")
-        if self.demos_lambda < 0 or self.demos_p < 1:
-            raise ValueError("demos_lambda must be >= 0 and demos_p >= 1")
         if self.ratio not in RATIOS:
             raise ValueError(f"ratio must be one of {', '.join(RATIOS)}, got '{self.ratio}'")
 
 
 @dataclass(frozen=True)
 class ExtraLoss:
-    """A term an algorithm adds to PPO's loss as `weight(config) * term`; a weight of 0
-    switches it off (the term is then neither computed nor logged).
+    """A term an algorithm adds to PPO's loss as `weight * term`; a weight of 0 switches it
+    off (the term is then neither computed nor logged). The algorithm's own config makes it
+    (`DemosConfig.extra_loss`).
 
     Attributes:
         name: the term's name, logged as `loss/<name>`.
-        weight: reads the term's weight from the PPO config.
-        mean_and_term: (actor, normalized observations [B, D], PPO config) -> (action mean
-            [B, n], the term as a scalar), both from one pass through the actor.
+        weight: the term's weight.
+        mean_and_term: (actor, normalized observations [B, D]) -> (action mean [B, n], the
+            term as a scalar), both from one pass through the actor.
     """
 
     name: str
-    weight: Callable[[PPOConfig], float]
-    mean_and_term: Callable[[Actor, torch.Tensor, PPOConfig], tuple[torch.Tensor, torch.Tensor]]
+    weight: float
+    mean_and_term: Callable[[Actor, torch.Tensor], tuple[torch.Tensor, torch.Tensor]]
 
 
 def surrogate_loss(
@@ -220,7 +215,7 @@ class PPO:
         self.actor_critic, self.config, self.bfloat16 = actor_critic, config, bfloat16
         self.after_step, self.sync = after_step, sync
         self.agent_motors = agent_motors
-        self.extra_loss = extra_loss if extra_loss and extra_loss.weight(config) > 0 else None
+        self.extra_loss = extra_loss if extra_loss and extra_loss.weight > 0 else None
         self.device = next(actor_critic.parameters()).device
         self.learning_rate = config.learning_rate
         # the fused kernel: one pass over all parameters, cheaper than foreach (docs/BENCHMARKS.md)
@@ -240,7 +235,7 @@ class PPO:
         """Every loss term of one minibatch (normalized obs and states) as scalars."""
         c, actor, extra = self.config, self.actor_critic.actor, self.extra_loss
         if extra is not None:
-            mean, extra_term = extra.mean_and_term(actor, batch["obs"], c)
+            mean, extra_term = extra.mean_and_term(actor, batch["obs"])
         else:
             mean = actor(batch["obs"]).float()
         std = actor.log_std.exp().expand_as(mean)
@@ -282,7 +277,7 @@ class PPO:
             terms["surrogate"] + c.value_coef * terms["value"] - c.entropy_coef * terms["entropy"]
         )
         if self.extra_loss is not None:
-            loss = loss + self.extra_loss.weight(c) * terms[self.extra_loss.name]
+            loss = loss + self.extra_loss.weight * terms[self.extra_loss.name]
         return loss
 
     def update(self, storage: RolloutStorage, generator: torch.Generator) -> dict[str, float]:

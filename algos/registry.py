@@ -13,7 +13,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from mademos.algos.actors import Actor, CentralizedActor, DemosActor, LocalActors
-from mademos.algos.demos import ConnectionMeter, decentralization_term
+from mademos.algos.demos import ConnectionMeter, DemosConfig
+from mademos.algos.names import SUMMARIES
 from mademos.algos.ppo import ExtraLoss
 from mademos.errors import ConfigError
 
@@ -32,7 +33,9 @@ class Algorithm:
         actor_hidden: default hidden sizes of the actor (per branch for branch actors).
         local_inputs: each agent's outputs depend on its local observation only, so the
             branch policies can run apart (one per agent).
-        extra_loss: added to PPO's loss, or None.
+        settings: the algorithm's own config class (DemosConfig), kept under the algorithm's
+            name in the training config (`demos.*`); None: it has none, and such settings
+            are refused. Its `extra_loss()` is added to PPO's loss.
         measures_connections: the collector measures DEMOS's connection strengths C [b, b]
             and S [b, n] during rollouts (the actor has `branch_motors`), and the trainer
             draws them.
@@ -45,7 +48,7 @@ class Algorithm:
     action_mode: str
     actor_hidden: tuple[int, ...]
     local_inputs: bool
-    extra_loss: ExtraLoss | None = None
+    settings: type[DemosConfig] | None = None
     measures_connections: bool = False
     per_agent_ratio: bool = False
 
@@ -67,33 +70,35 @@ class Algorithm:
             obs_index, branch_motor_index, obs_dim, num_motors, hidden, init_std
         )
 
-    def connection_meter(self, actor: Actor, p: float) -> ConnectionMeter | None:
-        """The rollout meter of the connection strengths (L-p norms), or None."""
-        return ConnectionMeter(actor.branch_motors, p) if self.measures_connections else None
+    def extra_loss(self, settings: DemosConfig | None) -> ExtraLoss | None:
+        """The term the algorithm adds to PPO's loss with its `settings`, or None."""
+        return None if settings is None else settings.extra_loss()
 
+    def connection_meter(
+        self, actor: Actor, settings: DemosConfig | None
+    ) -> ConnectionMeter | None:
+        """The rollout meter of the connection strengths (L-p norms, the settings' p), or None."""
+        if not self.measures_connections or settings is None:
+            return None
+        return ConnectionMeter(actor.branch_motors, settings.p)
 
-DECENTRALIZATION = ExtraLoss(
-    "decentralization",
-    weight=lambda config: config.demos_lambda,
-    mean_and_term=decentralization_term,
-)
 
 ALGORITHMS: dict[str, Algorithm] = {
     algorithm.name: algorithm
     for algorithm in (
         Algorithm(
             "demos",
-            "DEMOS: per-branch policies over all motors, summed, with lambda * J_de",
+            SUMMARIES["demos"],
             DemosActor,
             action_mode="global",
             actor_hidden=(256, 128, 64),
             local_inputs=True,
-            extra_loss=DECENTRALIZATION,
+            settings=DemosConfig,
             measures_connections=True,
         ),
         Algorithm(
             "ppo",
-            "centralized PPO: one MLP from the global observation to every motor",
+            SUMMARIES["ppo"],
             CentralizedActor,
             action_mode="global",
             actor_hidden=(512, 256, 128),
@@ -101,7 +106,7 @@ ALGORITHMS: dict[str, Algorithm] = {
         ),
         Algorithm(
             "mappo",
-            "MAPPO: per-branch policies over their own motors, the centralized critic",
+            SUMMARIES["mappo"],
             LocalActors,
             action_mode="local",
             actor_hidden=(256, 128, 64),

@@ -1,7 +1,7 @@
 """Single-robot PettingZoo steps/s, ours against MaMuJoCo (Gymnasium-Robotics), side by side
-in one run: the same stepping loop (`mademos.bench.parallel_steps_per_s`: pre-sampled random
-actions, resets included), the envs taken in turn, each measured ROUNDS times; the median
-counts.
+in one run: the same stepping loop (`mademos.benchmarking.env_steps.parallel_steps_per_s`:
+pre-sampled random actions, resets included), the envs taken in turn, each measured ROUNDS
+times; the median counts.
 
     pip install gymnasium-robotics   # MaMuJoCo; not in the extras
     python benchmarks/pettingzoo_bench.py [--seconds 5] [--rounds 3]
@@ -17,7 +17,7 @@ import warnings
 
 from gymnasium_robotics import mamujoco_v1
 
-from mademos.bench import bench_parallel_env, parallel_steps_per_s
+from mademos.benchmarking.env_steps import bench_parallel_env, parallel_steps_per_s
 
 OURS = ("quadruped_flat", "humanoid_flat", "quadruped_arm_flat")
 MAMUJOCO = (("Ant", "4x2"), ("Ant", "2x4"))

@@ -19,7 +19,7 @@ import numpy as np
 import torch
 
 from mademos.envs import make, parallel_env
-from mademos.torchrl_env import TorchRLEnv
+from mademos.interop.torchrl_env import TorchRLEnv
 
 
 def batched_rate(env_name: str, robots: int, steps: int) -> float:

@@ -1,17 +1,14 @@
 """The registered envs' names (one YAML file each in `mademos/configs/envs/`) and their
-Gymnasium ids, known without importing MuJoCo or the envs: `import mademos` registers every env
-NAME as `mademos/NAME-v0` with entry points that load the envs on first `gymnasium.make`."""
+Gymnasium ids, known without importing MuJoCo or the envs (`mademos.interop.gymnasium_ids`
+registers them)."""
 
 from __future__ import annotations
 
 from importlib import resources
 from pathlib import Path
 
-import gymnasium as gym
-
 NAMESPACE, VERSION = "mademos", 0
-SINGLE_ROBOT = "mademos.envs.gymnasium_env:SingleRobotEnv"
-BATCHED = "mademos.envs.gymnasium_env:batched"
+DEFAULT_ENV = "humanoid_terrain"  # the main job's
 
 
 def env_config_dir() -> Path:
@@ -27,15 +24,3 @@ def registered() -> list[str]:
 def env_id(name: str) -> str:
     """The Gymnasium id of env `name`: `mademos/NAME-v0`."""
     return f"{NAMESPACE}/{name}-v{VERSION}"
-
-
-def register_gymnasium_ids() -> None:
-    """Registers every env with Gymnasium (one already registered is left as it is)."""
-    for name in registered():
-        if env_id(name) not in gym.registry:
-            gym.register(
-                id=env_id(name),
-                entry_point=SINGLE_ROBOT,
-                vector_entry_point=BATCHED,
-                kwargs={"name": name},
-            )

@@ -60,7 +60,7 @@ def measure_connections(
     env for `steps` control steps (default: one episode) and measures C and S over every
     step, as in training but without exploration noise."""
     actor, normalizer = run.actor_critic.actor, run.actor_critic.obs_normalizer
-    meter = ConnectionMeter(actor.branch_motors, run.config.ppo.demos_p)
+    meter = ConnectionMeter(actor.branch_motors, run.config.demos.p)
     env = run.make_env(num_envs)  # the multi-agent view: each agent acts on every motor
     motors = list(env.robot.motors)
     try:
@@ -152,7 +152,7 @@ def decouple_run(
 
     Args:
         eta: the branch-level threshold on C_ij / C_jj (default: the run's
-            `connection_threshold`, the paper's 0.04).
+            `demos.threshold`, the paper's 0.04).
         eta_motor: the motor-level threshold on S_im / S_m for motors on several branches
             (None: no motor-level rule).
         steps: control steps of each measuring rollout and evaluation (default: one episode).
@@ -179,7 +179,7 @@ def decouple_run(
             f"decouple {files.path}: a {run.config.algo} run has no connections between "
             "branches to cut; decoupling needs a demos run"
         )
-    eta = run.config.connection_threshold if eta is None else eta
+    eta = run.config.demos.threshold if eta is None else eta
     if eta < 0 or (eta_motor is not None and eta_motor < 0):
         raise MademosError(f"decouple: thresholds must be >= 0, got eta {eta}, motor {eta_motor}")
     measured = measure_connections(run, num_envs, steps, seed)

@@ -12,6 +12,7 @@ import torch
 
 from mademos.cli import main
 from mademos.decoupling import decouple_run
+from mademos.errors import ConfigError
 from mademos.run import evaluate, load_run
 from mademos.training import train_config
 from mademos.training.trainer import Trainer
@@ -205,7 +206,7 @@ def test_the_motor_level_rule_on_a_shared_motor(tmp_path):
 
 def test_decoupling_during_training_keeps_removed_outputs_zero_and_without_gradient(tmp_path):
     flags = {"runner.num_envs": 8, "runner.total_steps": 3 * 8 * 24, "runner.progress": False}
-    assignments = {**FLOAT32, "decouple_at": 8 * 24, "connection_threshold": 1e9}
+    assignments = {**FLOAT32, "demos.decouple_at": 8 * 24, "demos.threshold": 1e9}
     config = train_config.resolve("demos", "quadruped_flat", flags=flags, assignments=assignments)
     trainer = Trainer(config, tmp_path / "run")
     actor = trainer.actor_critic.actor
@@ -226,9 +227,18 @@ def test_decoupling_during_training_keeps_removed_outputs_zero_and_without_gradi
     assert torch.equal(resumed.actor_critic.actor.mask, actor.branch_motors)
 
 
-def test_decouple_at_needs_demos():
-    with pytest.raises(Exception, match="decouple_at needs demos"):
-        train_config.resolve("ppo", "quadruped_flat", assignments={"decouple_at": 100})
+@pytest.mark.parametrize("algo", ["ppo", "mappo"])
+@pytest.mark.parametrize("setting", ["demos.decouple_at=100", "demos.weight=0.5", "demos.p=1"])
+def test_demos_settings_are_refused_for_the_baselines(algo, setting, capsys):
+    key, value = setting.split("=")
+    with pytest.raises(ConfigError, match=f"a {algo} run has no use for them"):
+        train_config.resolve(algo, "quadruped_flat", assignments={key: float(value)})
+    args = ["train", "--algo", algo, "--env", "quadruped_flat", "--set", setting]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert "DEMOS's settings" in err and len(err.strip().splitlines()) == 1
+    assert train_config.resolve(algo, "quadruped_flat").demos is None
+    assert train_config.resolve("demos", "quadruped_flat", assignments={key: float(value)})
 
 
 @pytest.mark.parametrize("last_action", ["own", "none"])

@@ -31,9 +31,20 @@ LAYERS = [
     ("envs", ("mademos.envs",), ("torch",)),
     ("algos", ("mademos.algos",), ("mujoco",)),
     ("training", ("mademos.training",), ()),
+    ("interop", ("mademos.interop",), ()),
+    ("commands", ("mademos.commands", "mademos.cli", "mademos.__main__"), ()),
     ("application", ("mademos",), ()),
 ]
-RANK = {"base": 0, "robot": 1, "envs": 2, "algos": 2, "training": 3, "application": 4}
+RANK = {
+    "base": 0,
+    "robot": 1,
+    "envs": 2,
+    "algos": 2,
+    "training": 3,
+    "application": 4,
+    "interop": 5,
+    "commands": 6,
+}
 
 
 def layer_of(module: str) -> str:
@@ -92,6 +103,28 @@ def test_a_module_imports_nothing_above_its_layer(module):
         if module == "mademos" or target == layer:
             continue  # the package's own __init__ re-exports; a layer uses itself
         assert RANK[target] < RANK[layer], f"{module} ({layer}) imports {name} ({target})"
+
+
+def test_the_help_of_every_command_imports_no_heavy_layer():
+    """`mademos --help` and `mademos X --help` build every parser and import neither MuJoCo,
+    torch, the URDF parser nor the envs: they answer at once."""
+    code = (
+        "import sys\n"
+        "from mademos.cli import build_parser\n"
+        "from mademos.commands import COMMANDS\n"
+        "parser = build_parser()\n"
+        "parser.format_help()\n"
+        "for name in COMMANDS:\n"
+        "    try:\n"
+        "        parser.parse_args([name, '--help'])\n"
+        "    except SystemExit:\n"
+        "        pass\n"
+        "heavy = {'mujoco', 'torch', 'yourdfpy', 'trimesh', 'mademos.envs', 'mademos.robot'}\n"
+        "print(sorted(heavy & set(sys.modules)), file=sys.stderr)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stderr.strip().splitlines()[-1] == "[]"
+    assert "usage: mademos bench" in done.stdout  # every command's help was printed
 
 
 def test_the_robot_model_loads_without_mujoco_or_torch():

@@ -11,7 +11,6 @@ resuming it never asks the registry again.
 from __future__ import annotations
 
 import subprocess
-import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from importlib import metadata
@@ -19,14 +18,17 @@ from pathlib import Path
 from typing import Any
 
 from mademos.algos.acceleration import PRECISIONS
+from mademos.algos.demos import DemosConfig
+from mademos.algos.names import DEFAULT_ALGO
 from mademos.algos.ppo import PPOConfig
 from mademos.algos.registry import ALGORITHMS, algorithm
+from mademos.catalog import DEFAULT_ENV
 from mademos.config import build, load_yaml, merge, set_dotted
 from mademos.envs.config import EnvConfig
 from mademos.envs.registry import env_config
 from mademos.errors import ConfigError
+from mademos.training.old_records import upgrade_config
 
-DEFAULT_ALGO, DEFAULT_ENV = "demos", "humanoid_terrain"
 COMPILE_MIN_ITERATIONS = 200
 LOGGERS = ("none", "csv", "wandb", "tensorboard")  # csv: metrics.csv, always written
 
@@ -175,12 +177,9 @@ class TrainConfig:
         actor_hidden: actor MLP sizes; None takes the algorithm's (`algos.registry`: ppo
             [512, 256, 128]; demos and mappo [256, 128, 64] per branch).
         critic_hidden: the centralized critic's MLP sizes.
-        connection_threshold: eta, relative connection strength below which a connection is
-            weak (paper: 0.04); drawn in the connection-strength plot.
-        decouple_at: demos only: at this many env steps, cut the connections weaker than
-            `connection_threshold` over that iteration's rollout and train on with the mask
-            fixed (our variant; the paper's Algorithm 1 removes after training, as
-            `mademos decouple` does); 0: never.
+        demos: DEMOS's own settings (lambda, p, eta, decouple_at): a DemosConfig for a demos
+            run (the paper's values by default), None for any other algorithm, which refuses
+            them.
         init: start from another run's policy, with branches frozen or afresh.
         record: what trained the run.
     """
@@ -192,8 +191,7 @@ class TrainConfig:
     ppo: PPOConfig = field(default_factory=PPOConfig)
     actor_hidden: list[int] | None = None
     critic_hidden: list[int] = field(default_factory=lambda: [512, 256, 128])
-    connection_threshold: float = 0.04
-    decouple_at: int = 0
+    demos: DemosConfig | None = None
     init: InitConfig = field(default_factory=InitConfig)
     record: RunRecord = field(default_factory=RunRecord)
 
@@ -210,12 +208,14 @@ class TrainConfig:
         ):
             if not sizes or min(sizes) < 1:
                 raise ValueError(f"{name} must be a non-empty list of positive sizes, got {sizes}")
-        if self.connection_threshold < 0:
-            raise ValueError(f"connection_threshold must be >= 0, got {self.connection_threshold}")
-        if self.decouple_at < 0:
-            raise ValueError(f"decouple_at must be >= 0 env steps, got {self.decouple_at}")
-        if self.decouple_at and not ALGORITHMS[self.algo].measures_connections:
-            raise ValueError(f"decouple_at needs demos; {self.algo} has no connections to cut")
+        settings = ALGORITHMS[self.algo].settings
+        if settings is None and self.demos is not None:
+            raise ValueError(
+                f"demos.* are DEMOS's settings (weight, p, threshold, decouple_at); a "
+                f"{self.algo} run has no use for them (train with --algo demos)"
+            )
+        if settings is not None and self.demos is None:
+            self.demos = settings()
         samples = self.runner.num_envs * self.ppo.steps_per_env
         if self.ppo.minibatches > samples:
             raise ValueError(
@@ -254,20 +254,6 @@ def resolve(
 
 
 def from_record(data: Mapping[str, Any], where: str) -> TrainConfig:
-    """The config a run recorded (its config.yaml or a checkpoint's `config`).
-
-    Runs recorded before configs held their env (`env` was the env's name, `env_config` its
-    overrides) are rebuilt from today's registry, with a warning: their env may differ from
-    the one they trained on.
-    """
-    if isinstance(data.get("env"), str):
-        warnings.warn(
-            f"{where} was recorded before runs kept their env's config; its env "
-            f"'{data['env']}' is rebuilt from today's registry and may differ from the one it "
-            "trained on",
-            stacklevel=2,
-        )
-        data = dict(data)
-        name, overrides = data.pop("env"), data.pop("env_config", {}) or {}
-        data.update(env_name=name, env=env_config(name, overrides))
-    return build(TrainConfig, data, where=where)
+    """The config a run recorded (its config.yaml or a checkpoint's `config`), upgraded from
+    an earlier version's form where it is one (`old_records`)."""
+    return build(TrainConfig, upgrade_config(data, where), where=where)

@@ -32,6 +32,7 @@ from mademos.training.collector import RolloutCollector
 from mademos.training.distributed import Group
 from mademos.training.init_from import start_from
 from mademos.training.loggers import CsvLogger, SafeLogger, TensorBoardLogger, WandbLogger
+from mademos.training.old_records import upgrade_collector_state
 from mademos.training.plots import connection_grid, learning_curve, read_metrics
 from mademos.training.policies import make_actor_critic
 from mademos.training.run_dir import RunDir
@@ -63,19 +64,6 @@ def make_env(
         name=Path(config.env_name).stem,
     )
     return BatchedMultiAgentEnv(env, algorithm(config.algo).action_mode)
-
-
-def collector_state(payload: dict[str, Any]) -> dict[str, Any]:
-    """The collector's state in a checkpoint; checkpoints written before the collector kept
-    its own held it as `obs` and `episodes`."""
-    if "collector" in payload or "obs" not in payload:
-        return payload["collector"]
-    episodes = payload["episodes"]
-    return {
-        "obs": payload["obs"],
-        "episode_returns": episodes["returns"],
-        "episode_lengths": episodes["lengths"],
-    }
 
 
 class Trainer:
@@ -131,7 +119,7 @@ class Trainer:
         self.ppo = PPO(
             self.actor_critic,
             config.ppo,
-            self.algorithm.extra_loss,
+            self.algorithm.extra_loss(config.demos),
             self._agent_motors() if self.algorithm.uses_per_agent_ratio(config.ppo.ratio) else None,
             self.bfloat16,
             compiled,
@@ -156,7 +144,7 @@ class Trainer:
             self.bfloat16,
             compiled,
             r.rollout_threads,
-            self.algorithm.connection_meter(self.actor_critic.actor, config.ppo.demos_p),
+            self.algorithm.connection_meter(self.actor_critic.actor, config.demos),
         )
         self.iteration = 0
         self.metrics = CsvLogger(self.files.metrics_path)
@@ -264,14 +252,14 @@ class Trainer:
         """Cuts the weak connections once, in the iteration that crosses `decouple_at`, from
         the connection strengths of the rollout it collected; the mask then stays (it is part
         of the networks' state, so a resumed run keeps it)."""
-        at = self.config.decouple_at
+        at = self.config.demos.decouple_at if self.config.demos else 0
         if not at or not (self.iteration - 1) * self.batch_steps < at <= self.env_steps:
             return
         actor, meter = self.actor_critic.actor, self.collector.connection_meter
         result = decouple(
             relative_strength(meter.strength()),
             actor.branch_motors,
-            self.config.connection_threshold,
+            self.config.demos.threshold,
             mask=actor.mask,
         )
         actor.mask.copy_(result.mask)
@@ -376,7 +364,7 @@ class Trainer:
             self.ppo.optimizer.load_state_dict(payload["optimizer"])
             self.ppo.learning_rate = payload["learning_rate"]
             self.env.env.load_state_dict(own["env"])
-            self.collector.load_state_dict(collector_state(own))
+            self.collector.load_state_dict(upgrade_collector_state(own))
             torch.set_rng_state(own["torch_rng"])
             self.generator.set_state(own["generator"])
         self.iteration = int(payload["iteration"])
@@ -395,7 +383,7 @@ class Trainer:
                 metrics,
                 self.actor_critic.actor.agents,
                 self.files.plot("connection_strength.png"),
-                self.config.connection_threshold,
+                self.config.demos.threshold,
             )
 
     def close(self) -> None:

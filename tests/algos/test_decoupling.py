@@ -126,7 +126,7 @@ def test_measured_strengths_of_planted_outputs_decouple_as_planted():
         outputs[:, i, i] = 1.0
     outputs[:, 0, 1] = 0.8
     outputs[:, 2, 3] = 0.01
-    relative = relative_strength(connection_strength(outputs, FOUR))
+    relative = relative_strength(connection_strength(outputs, FOUR, p=2.0))
     result = decouple(relative, FOUR, eta=0.04)
     assert (2, 3) in result.removed and (0, 1) not in result.removed
     assert result.subsets == [[0, 1], [2], [3]]

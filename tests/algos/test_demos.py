@@ -9,6 +9,7 @@ import torch
 from mademos.algos.actors import DemosActor, LocalActors
 from mademos.algos.demos import (
     ConnectionMeter,
+    DemosConfig,
     connection_strength,
     decentralization_loss,
     motor_strength,
@@ -52,9 +53,10 @@ def test_decentralization_loss_is_the_batch_mean_of_the_summed_off_branch_p_norm
     assert float(loss) == pytest.approx(expected, abs=1e-4)
 
 
-def test_decentralization_loss_defaults_to_the_l2_norm():
+def test_the_default_p_is_the_l2_norm():
     expected = (26.0 + 5.0**0.5) / 2
-    assert float(decentralization_loss(OUTPUTS3, MEMBERSHIP3)) == pytest.approx(expected, abs=1e-4)
+    loss = decentralization_loss(OUTPUTS3, MEMBERSHIP3, p=DemosConfig().p)
+    assert float(loss) == pytest.approx(expected, abs=1e-4)
 
 
 def reference_decentralization_loss(outputs, membership, p):
@@ -78,13 +80,14 @@ def test_decentralization_loss_is_unchanged_by_on_branch_outputs():
     changed = OUTPUTS3.clone()
     changed[MEMBERSHIP3.bool().expand_as(changed)] = 100.0
     torch.testing.assert_close(
-        decentralization_loss(changed, MEMBERSHIP3), decentralization_loss(OUTPUTS3, MEMBERSHIP3)
+        decentralization_loss(changed, MEMBERSHIP3, p=2.0),
+        decentralization_loss(OUTPUTS3, MEMBERSHIP3, p=2.0),
     )
 
 
 def test_decentralization_gradient_flows_only_into_off_branch_outputs():
     outputs = torch.tensor([[[1.0, 2.0, 3.0], [4.0, 1.0, 5.0]]], requires_grad=True)
-    decentralization_loss(outputs, MEMBERSHIP).backward()
+    decentralization_loss(outputs, MEMBERSHIP, p=2.0).backward()
     gradient = outputs.grad[0]
     assert (gradient[MEMBERSHIP.bool()] == 0).all()
     assert (gradient[~MEMBERSHIP.bool()] != 0).all()
@@ -122,13 +125,6 @@ def test_decentralization_gradient_is_finite_when_off_branch_outputs_are_zero():
 def test_connection_strength_against_a_hand_computation(p, expected):
     strength = connection_strength(OUTPUTS3, MEMBERSHIP3, p=p)
     torch.testing.assert_close(strength, torch.tensor(expected), atol=1e-4, rtol=1e-5)
-
-
-def test_connection_strength_defaults_to_the_l2_norm():
-    torch.testing.assert_close(
-        connection_strength(OUTPUTS3, MEMBERSHIP3),
-        connection_strength(OUTPUTS3, MEMBERSHIP3, p=2.0),
-    )
 
 
 def test_relative_strength_divides_each_column_by_its_own_branch():
@@ -174,7 +170,7 @@ def test_motor_strength_is_the_batch_mean_of_absolute_outputs():
 def test_connection_meter_over_steps_is_the_rollout_batch_mean():
     torch.manual_seed(0)
     steps = torch.randn(5, 7, 2, 3)  # [T, B, b, n]
-    meter = ConnectionMeter(MEMBERSHIP)
+    meter = ConnectionMeter(MEMBERSHIP, p=2.0)
     meter.add(torch.ones(2, 2), torch.ones(2, 3))  # from an earlier rollout: reset forgets it
     meter.reset()
     for outputs in steps:
@@ -185,10 +181,10 @@ def test_connection_meter_over_steps_is_the_rollout_batch_mean():
 
 
 def test_connection_meter_of_one_step_is_that_step_and_empty_is_zero():
-    meter = ConnectionMeter(MEMBERSHIP3)
+    meter = ConnectionMeter(MEMBERSHIP3, p=2.0)
     assert torch.equal(meter.strength(), torch.zeros(3, 3))  # nothing added: zeros, not NaN
     assert torch.equal(meter.motor(), torch.zeros(3, 4))
-    strength = connection_strength(OUTPUTS3, MEMBERSHIP3)
+    strength = connection_strength(OUTPUTS3, MEMBERSHIP3, p=2.0)
     meter.add(strength, motor_strength(OUTPUTS3))
     torch.testing.assert_close(meter.strength(), strength)
     torch.testing.assert_close(meter.motor(), motor_strength(OUTPUTS3))

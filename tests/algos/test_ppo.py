@@ -13,7 +13,7 @@ import torch
 from mademos.algos import ppo as ppo_module
 from mademos.algos.actors import CentralizedActor, DemosActor
 from mademos.algos.critic import Critic
-from mademos.algos.demos import decentralization_loss
+from mademos.algos.demos import DemosConfig, decentralization_loss
 from mademos.algos.ppo import (
     PPO,
     ActorCritic,
@@ -23,7 +23,7 @@ from mademos.algos.ppo import (
     surrogate_loss,
     value_loss,
 )
-from mademos.algos.registry import DECENTRALIZATION, algorithm
+from mademos.algos.registry import algorithm
 from mademos.algos.storage import RolloutStorage
 from mademos.training import train_config
 from mademos.training.trainer import Trainer
@@ -106,7 +106,9 @@ def test_paper_defaults():
     assert (config.steps_per_env, config.epochs, config.minibatches) == (24, 5, 4)
     assert (config.gamma, config.lam, config.clip) == (0.99, 0.95, 0.2)
     assert (config.entropy_coef, config.desired_kl, config.learning_rate) == (0.005, 0.01, 5e-4)
-    assert (config.weight_decay, config.demos_lambda, config.demos_p) == (0.01, 0.01, 2.0)
+    assert config.weight_decay == 0.01
+    demos = DemosConfig()
+    assert (demos.weight, demos.p, demos.threshold, demos.decouple_at) == (0.01, 2.0, 0.04, 0)
     assert (config.value_coef, config.max_grad_norm, config.init_std) == (1.0, 1.0, 1.0)
 
 
@@ -129,8 +131,6 @@ def test_negative_learning_rate_is_refused():
         {"clip": 0.0},
         {"max_grad_norm": 0.0},
         {"init_std": 0.0},
-        {"demos_lambda": -0.01},
-        {"demos_p": 0.99},
     ],
 )
 def test_each_out_of_range_field_alone_is_refused(field):
@@ -138,9 +138,18 @@ def test_each_out_of_range_field_alone_is_refused(field):
         PPOConfig(**field)
 
 
+@pytest.mark.parametrize(
+    "field", [{"weight": -0.01}, {"p": 0.99}, {"threshold": -0.1}, {"decouple_at": -1}]
+)
+def test_each_out_of_range_demos_setting_alone_is_refused(field):
+    with pytest.raises(ValueError, match="demos"):
+        DemosConfig(**field)
+
+
 def test_the_edges_of_the_valid_ranges_are_accepted():
-    PPOConfig(steps_per_env=1, epochs=1, minibatches=1, gamma=1.0, lam=0.0, demos_lambda=0.0)
-    PPOConfig(lam=1.0, demos_p=1.0, learning_rate=1e-9, clip=1e-9)
+    PPOConfig(steps_per_env=1, epochs=1, minibatches=1, gamma=1.0, lam=0.0)
+    PPOConfig(lam=1.0, learning_rate=1e-9, clip=1e-9)
+    DemosConfig(weight=0.0, p=1.0, threshold=0.0)
 
 
 def test_actor_critic_normalizes_observations_and_states_separately():
@@ -187,7 +196,12 @@ def test_compiled_update_matches_eager():
     results = []
     for compiled in (False, True):
         policy, storage = tiny_update_setup()
-        ppo = PPO(policy, PPOConfig(epochs=2, minibatches=2), DECENTRALIZATION, compiled=compiled)
+        ppo = PPO(
+            policy,
+            PPOConfig(epochs=2, minibatches=2),
+            DemosConfig().extra_loss(),
+            compiled=compiled,
+        )
         losses = ppo.update(storage, torch.Generator().manual_seed(0))
         results.append((losses, [p.detach().clone() for p in policy.parameters()]))
         assert ppo.minibatch_losses.compiled is compiled
@@ -251,13 +265,13 @@ def scaled_outputs(policy, factor=50.0):
 
 def test_total_loss_combines_the_terms_with_their_signs_and_weights():
     policy, _ = tiny_update_setup()
-    config = PPOConfig(demos_lambda=0.4, **COEFS)
+    config = PPOConfig(**COEFS)
     terms = {"surrogate": 1.5, "value": 2.0, "entropy": 3.0, "kl": 9.0}
     rl = 1.5 + 0.7 * 2.0 - 0.3 * 3.0  # the KL is logged, never optimized
     terms = {name: torch.tensor(value) for name, value in terms.items()}
     assert float(PPO(policy, config).total_loss(terms)) == pytest.approx(rl)
     terms["decentralization"] = torch.tensor(5.0)
-    demos = PPO(policy, config, DECENTRALIZATION)
+    demos = PPO(policy, config, DemosConfig(weight=0.4).extra_loss())
     assert float(demos.total_loss(terms)) == pytest.approx(rl + 0.4 * 5.0)
 
 
@@ -265,7 +279,7 @@ def test_total_loss_combines_the_terms_with_their_signs_and_weights():
 def test_demos_losses_match_a_hand_computation_on_one_minibatch(p):
     policy, storage = tiny_update_setup()
     scaled_outputs(policy)
-    ppo = PPO(policy, PPOConfig(demos_lambda=0.4, demos_p=p, **COEFS), DECENTRALIZATION)
+    ppo = PPO(policy, PPOConfig(**COEFS), DemosConfig(weight=0.4, p=p).extra_loss())
     batch = first_minibatch(storage)
     terms = ppo.minibatch_losses(batch)
     expected = hand_terms(policy, batch, clip=0.25, p=p)
@@ -285,7 +299,7 @@ def test_demos_losses_match_a_hand_computation_on_one_minibatch(p):
 def test_without_lambda_demos_has_no_decentralization_term():
     policy, storage = tiny_update_setup()
     scaled_outputs(policy)
-    ppo = PPO(policy, PPOConfig(demos_lambda=0.0, **COEFS), DECENTRALIZATION)
+    ppo = PPO(policy, PPOConfig(**COEFS), DemosConfig(weight=0.0).extra_loss())
     batch = first_minibatch(storage)
     terms = ppo.minibatch_losses(batch)
     assert "decentralization" not in terms
@@ -295,13 +309,13 @@ def test_without_lambda_demos_has_no_decentralization_term():
 
 
 @pytest.mark.parametrize("name", ["ppo", "mappo"])
-def test_the_baselines_have_no_decentralization_term_whatever_lambda(name):
+def test_the_baselines_have_no_decentralization_term(name):
     entry = algorithm(name)
     actor = entry.make_actor(
         {"A": [0, 1, 2], "B": [3, 4]}, {"A": [0], "B": [1, 2]}, 5, 3, (16, 8), 1.0
     )
     policy, storage = tiny_update_setup(actor=actor)
-    ppo = PPO(policy, PPOConfig(demos_lambda=0.4), entry.extra_loss)
+    ppo = PPO(policy, PPOConfig(), entry.extra_loss(None))
     terms = ppo.minibatch_losses(first_minibatch(storage))
     assert set(terms) == {"surrogate", "value", "entropy", "kl"}
 
@@ -310,7 +324,9 @@ def off_branch_norm(policy, storage):
     with torch.no_grad():
         obs = storage.obs.reshape(-1, storage.obs.shape[-1])
         return float(
-            decentralization_loss(policy.actor.branch_outputs(obs), policy.actor.branch_motors)
+            decentralization_loss(
+                policy.actor.branch_outputs(obs), policy.actor.branch_motors, p=2.0
+            )
         )
 
 
@@ -319,8 +335,10 @@ def test_an_update_with_a_large_lambda_shrinks_the_off_branch_outputs(lam):
     policy, storage = tiny_update_setup()
     scaled_outputs(policy)
     before = off_branch_norm(policy, storage)
-    config = PPOConfig(demos_lambda=lam, desired_kl=0.0, learning_rate=3e-3, epochs=4)
-    PPO(policy, config, DECENTRALIZATION).update(storage, torch.Generator().manual_seed(0))
+    config = PPOConfig(desired_kl=0.0, learning_rate=3e-3, epochs=4)
+    PPO(policy, config, DemosConfig(weight=lam).extra_loss()).update(
+        storage, torch.Generator().manual_seed(0)
+    )
     after = off_branch_norm(policy, storage)
     if lam:
         assert after < 0.8 * before  # J_de dominates: off-branch outputs pulled to zero

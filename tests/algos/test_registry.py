@@ -8,8 +8,8 @@ import torch
 
 from mademos import ConfigError
 from mademos.algos.actors import LocalActors
-from mademos.algos.ppo import PPOConfig
-from mademos.algos.registry import ALGORITHMS, DECENTRALIZATION, Algorithm, algorithm
+from mademos.algos.demos import DemosConfig
+from mademos.algos.registry import ALGORITHMS, Algorithm, algorithm
 from mademos.envs.multiagent import ACTION_MODES
 from mademos.training import train_config
 from mademos.training.train_config import TrainConfig
@@ -61,12 +61,14 @@ def test_local_inputs_says_whether_an_agent_reads_only_its_own_observation(name)
 
 
 def test_only_demos_brings_the_decentralization_term_weighted_by_lambda():
-    assert algorithm("demos").extra_loss is DECENTRALIZATION
-    assert DECENTRALIZATION.weight(PPOConfig(demos_lambda=0.3)) == 0.3
-    assert algorithm("ppo").extra_loss is None and algorithm("mappo").extra_loss is None
+    assert algorithm("demos").settings is DemosConfig
+    term = algorithm("demos").extra_loss(DemosConfig(weight=0.3))
+    assert term.name == "decentralization" and term.weight == 0.3
+    assert algorithm("ppo").settings is None and algorithm("mappo").settings is None
+    assert algorithm("ppo").extra_loss(None) is None
     assert [a.name for a in ALGORITHMS.values() if a.measures_connections] == ["demos"]
-    assert algorithm("ppo").connection_meter(actor_of("ppo"), 2.0) is None
-    meter = algorithm("demos").connection_meter(actor_of("demos"), 3.0)
+    assert algorithm("ppo").connection_meter(actor_of("ppo"), None) is None
+    meter = algorithm("demos").connection_meter(actor_of("demos"), DemosConfig(p=3.0))
     assert meter.p == 3.0 and meter.membership.tolist() == [[1, 0, 0], [0, 1, 1]]
 
 

@@ -85,7 +85,7 @@ def test_demos_connections_are_those_of_the_collecting_policy_on_the_rollout(tmp
     actor, storage = trainer.actor_critic.actor, trainer.storage
     with torch.no_grad():
         outputs = actor.branch_outputs(storage.obs.reshape(-1, storage.obs.shape[-1]))
-    expected = connection_strength(outputs, actor.branch_motors).numpy()
+    expected = connection_strength(outputs, actor.branch_motors, p=2.0).numpy()
     row = trainer.collector.connections()
     trainer.close()
     for i, a in enumerate(actor.agents):
@@ -211,7 +211,7 @@ def test_the_policy_step_samples_around_the_actor_mean(tmp_path):
     torch.testing.assert_close(step.actions, means + std * noise)
     normal = torch.distributions.Normal(means, std)
     torch.testing.assert_close(step.log_probs, normal.log_prob(step.actions).sum(dim=-1))
-    p = trainer.config.ppo.demos_p
+    p = trainer.config.demos.p
     strength, motors = step.connections
     torch.testing.assert_close(
         strength, connection_strength(outputs, policy.actor.branch_motors, p)
@@ -302,7 +302,7 @@ def test_demos_connections_over_overlapping_branches(tmp_path):
     actor, storage = trainer.actor_critic.actor, trainer.storage
     with torch.no_grad():
         outputs = actor.branch_outputs(storage.obs.reshape(-1, storage.obs.shape[-1]))
-    strength = connection_strength(outputs, actor.branch_motors, trainer.config.ppo.demos_p)
+    strength = connection_strength(outputs, actor.branch_motors, trainer.config.demos.p)
     motors = motor_strength(outputs).numpy()
     strength = strength.numpy()
     row = trainer.collector.connections()

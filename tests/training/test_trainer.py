@@ -25,19 +25,19 @@ FAST = {"ppo.desired_kl": 0.0, "ppo.learning_rate": 1e-3}
 
 @pytest.fixture(scope="module")
 def short_runs(tmp_path_factory):
-    """short_runs(algo, demos_lambda=None) -> the metrics rows of a CI-sized run, trained once
+    """short_runs(algo, demos_weight=None) -> the metrics rows of a CI-sized run, trained once
     per module."""
     cache: dict = {}
 
-    def get(algo, demos_lambda=None):
-        if (algo, demos_lambda) not in cache:
-            extra = {} if demos_lambda is None else {"ppo.demos_lambda": demos_lambda}
-            run = tmp_path_factory.mktemp(f"{algo}-{demos_lambda}") / "run"
+    def get(algo, demos_weight=None):
+        if (algo, demos_weight) not in cache:
+            extra = {} if demos_weight is None else {"demos.weight": demos_weight}
+            run = tmp_path_factory.mktemp(f"{algo}-{demos_weight}") / "run"
             trainer = Trainer(config(algo, num_envs=64, iterations=30, **FAST, **extra), run)
             trainer.train()
             trainer.close()
-            cache[algo, demos_lambda] = rows(run)
-        return cache[algo, demos_lambda]
+            cache[algo, demos_weight] = rows(run)
+        return cache[algo, demos_weight]
 
     return get
 
@@ -61,7 +61,7 @@ def test_short_training_learns_to_walk_forward_and_falls_less(algo, short_runs):
 
 
 def test_the_demos_penalty_weakens_off_branch_connections_in_training(short_runs):
-    penalized, free = short_runs("demos"), short_runs("demos", demos_lambda=0.0)
+    penalized, free = short_runs("demos"), short_runs("demos", demos_weight=0.0)
     columns = [c for c in penalized[0] if c.startswith("connection/")]
     assert len(columns) == 12  # 4 branches, every ordered pair
     early, late = early_and_late(penalized, columns, count=3)

@@ -14,10 +14,8 @@ from typing import Any
 
 import numpy as np
 
+from mademos.benchmarking import DEFAULT_ENVS, DEFAULT_SIZES
 from mademos.envs import make
-
-DEFAULT_ENVS = ("quadruped_flat", "humanoid_flat", "quadruped_arm_flat")
-DEFAULT_SIZES = (256, 1024)
 
 
 @dataclass

@@ -10,7 +10,7 @@ pytest.importorskip("torchrl")
 
 from torchrl.envs.utils import check_env_specs
 
-from mademos.torchrl_env import TorchRLEnv
+from mademos.interop.torchrl_env import TorchRLEnv
 
 BRANCHES = ["left_arm", "right_arm", "left_leg", "right_leg"]
 

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import torch
 
-from mademos.bench import EnvStepper
+from mademos.benchmarking.env_steps import EnvStepper
 from mademos.training import train_config
 from mademos.training.trainer import Trainer
 

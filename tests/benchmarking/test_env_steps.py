@@ -6,8 +6,8 @@ import json
 
 import pytest
 
-from mademos import bench
-from mademos.bench import bench_env
+from mademos.benchmarking import env_steps as bench
+from mademos.benchmarking.env_steps import bench_env
 from mademos.cli import main
 from mademos.envs.locomotion import LocomotionEnv
 from mademos.envs.sim import BatchedSim

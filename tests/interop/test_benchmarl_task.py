@@ -11,9 +11,9 @@ from benchmarl.algorithms import MappoConfig
 from benchmarl.experiment import Experiment, ExperimentConfig
 from benchmarl.models.mlp import MlpConfig
 
-from mademos.benchmarl_task import MademosTask
 from mademos.catalog import registered
 from mademos.errors import ConfigError
+from mademos.interop.benchmarl_task import MademosTask
 
 LEGS = ["FL_leg", "FR_leg", "RL_leg", "RR_leg"]
 

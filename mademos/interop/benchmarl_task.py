@@ -6,7 +6,7 @@ actions.
     from benchmarl.algorithms import MappoConfig
     from benchmarl.experiment import Experiment, ExperimentConfig
     from benchmarl.models.mlp import MlpConfig
-    from mademos.benchmarl_task import MademosTask
+    from mademos.interop.benchmarl_task import MademosTask
 
     task = MademosTask.HUMANOID_TERRAIN.get_task()   # or .get_task({"action_mode": "local"})
     Experiment(task, MappoConfig.get_from_yaml(), MlpConfig.get_from_yaml(), seed=0,
@@ -32,7 +32,7 @@ from torchrl.envs import EnvBase
 from mademos.catalog import registered
 from mademos.envs.multiagent import ACTION_MODES
 from mademos.errors import ConfigError
-from mademos.torchrl_env import TorchRLEnv
+from mademos.interop.torchrl_env import TorchRLEnv
 
 DEFAULT_CONFIG: dict[str, Any] = {"action_mode": "global", "overrides": {}}
 

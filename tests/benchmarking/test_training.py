@@ -6,8 +6,8 @@ import json
 
 import pytest
 
+from mademos.benchmarking.training import bench_training, format_table
 from mademos.cli import main
-from mademos.train_bench import bench_training, format_table
 from mademos.training import trainer
 
 

@@ -1,0 +1,85 @@
+"""`mademos bench`: throughput of the physics, the envs and training."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from mademos.algos.names import NAMES
+from mademos.benchmarking import DEFAULT_ENVS, DEFAULT_SIZES
+from mademos.commands.arguments import (
+    DefaultsShown,
+    add_set_argument,
+    positive_int,
+)
+
+
+def add(commands: argparse._SubParsersAction) -> None:
+    bench = commands.add_parser(
+        "bench", formatter_class=DefaultsShown, help="measure raw physics vs env step throughput"
+    )
+    bench.add_argument("--envs", nargs="+", default=list(DEFAULT_ENVS), help="registered env names")
+    bench.add_argument(
+        "--num-envs",
+        nargs="+",
+        type=positive_int,
+        help=f"batch sizes (default: {' '.join(map(str, DEFAULT_SIZES))}; with --train the "
+        "training default)",
+    )
+    bench.add_argument("--threads", type=positive_int, default=2, help="physics worker threads")
+    bench.add_argument("--seconds", type=float, default=3.0, help="measuring time per figure")
+    bench.add_argument(
+        "--json", action="store_true", help="print JSON, one object per env and size"
+    )
+    bench.add_argument(
+        "--pettingzoo", action="store_true", help="measure the single-robot PettingZoo env instead"
+    )
+    bench.add_argument(
+        "--train",
+        nargs="+",
+        choices=NAMES,
+        metavar="ALGO",
+        help="measure training throughput (whole iterations) of demos, ppo and/or mappo "
+        "against env-only stepping, in alternation",
+    )
+    bench.add_argument(
+        "--rounds", type=positive_int, default=5, help="with --train: alternations measured"
+    )
+    add_set_argument(bench)
+    bench.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> None:
+    """Prints raw physics vs env step throughput per env and batch size."""
+    from mademos.benchmarking import env_steps as bench
+    from mademos.envs.registry import load_env_dict
+
+    for name in args.envs:
+        load_env_dict(name)  # fail on an unknown env before measuring anything
+    if args.pettingzoo:
+        rates = {name: bench.bench_parallel_env(name, args.seconds) for name in args.envs}
+        if args.json:
+            print(json.dumps([{"env": n, "parallel_env_steps_per_s": r} for n, r in rates.items()]))
+        else:
+            for name, rate in rates.items():
+                print(f"{name:<22} single-robot PettingZoo env: {rate:,.0f} steps/s")
+        return
+    if args.train:
+        from mademos.benchmarking import training as train_bench
+        from mademos.config import parse_assignment
+        from mademos.training import train_config
+
+        assignments = dict(parse_assignment(text) for text in args.set)
+        sizes = args.num_envs or [train_config.RunnerConfig().num_envs]
+        trained = train_bench.run(args.train, args.envs, sizes, args.rounds, assignments)
+        if args.json:
+            print(json.dumps([r.as_dict() for r in trained], indent=2))
+        else:
+            print(train_bench.format_table(trained))
+        return
+    sizes = args.num_envs or bench.DEFAULT_SIZES
+    results = bench.run(args.envs, sizes, args.threads, args.seconds)
+    if args.json:
+        print(json.dumps([r.as_dict() for r in results], indent=2))
+    else:
+        print(bench.format_table(results))

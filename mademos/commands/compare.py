@@ -1,0 +1,69 @@
+"""`mademos compare`: algorithms x seeds trained on one env; curves and a table."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from mademos.algos.names import NAMES
+from mademos.commands.arguments import (
+    DefaultsShown,
+    add_set_argument,
+    name_list,
+    number_list,
+    positive_int,
+)
+
+
+def add(commands: argparse._SubParsersAction) -> None:
+    comparison = commands.add_parser(
+        "compare",
+        formatter_class=DefaultsShown,
+        help="train algorithms x seeds on one env (reusing runs); curves and a table",
+    )
+    comparison.add_argument("--env", required=True, help="a registered env")
+    comparison.add_argument(
+        "--algos",
+        type=name_list(NAMES),
+        default=list(NAMES),
+        metavar="A,B,...",
+        help="algorithms compared",
+    )
+    comparison.add_argument(
+        "--seeds", type=number_list(int), default=[0, 1, 2], metavar="0,1,2", help="seeds of each"
+    )
+    comparison.add_argument("--steps", type=positive_int, help="env steps per run")
+    comparison.add_argument("--num-envs", type=positive_int, help="robots per training run")
+    comparison.add_argument(
+        "--eval-envs", type=positive_int, default=64, help="robots per evaluation"
+    )
+    comparison.add_argument(
+        "--episodes", type=positive_int, default=1, help="evaluation episodes of all robots"
+    )
+    comparison.add_argument("--out", required=True, help="the runs' directory (reused)")
+    add_set_argument(comparison)
+    comparison.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> None:
+    """Trains the missing runs of algorithms x seeds on one env; curves and a table."""
+    from mademos.compare import compare, output_path
+    from mademos.config import parse_assignment
+
+    assignments = dict(parse_assignment(text) for text in args.set)
+    flags = {"runner.total_steps": args.steps, "runner.num_envs": args.num_envs}
+    markdown = compare(
+        args.env,
+        args.algos,
+        args.seeds,
+        args.out,
+        flags={k: v for k, v in flags.items() if v is not None},
+        assignments=assignments,
+        num_envs=args.eval_envs,
+        episodes=args.episodes,
+    )
+    print(markdown, end="")
+    table, curves = (
+        output_path(Path(args.out), args.env, n) for n in ("comparison.md", "learning_curves.png")
+    )
+    print(f"written: {table}, {curves}")

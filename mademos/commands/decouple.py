@@ -1,0 +1,104 @@
+"""`mademos decouple`: cut a demos run's connections; its independent subsets."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from mademos.commands.arguments import (
+    DefaultsShown,
+    positive_int,
+)
+
+
+def add(commands: argparse._SubParsersAction) -> None:
+    decoupling = commands.add_parser(
+        "decouple",
+        formatter_class=DefaultsShown,
+        help="cut a demos run's weak connections; find its independent subsets",
+    )
+    decoupling.add_argument("run_dir")
+    decoupling.add_argument(
+        "--eta",
+        type=float,
+        help="remove connection i -> j where C_ij / C_jj < ETA (default: the run's "
+        "demos.threshold, the paper's 0.04)",
+    )
+    decoupling.add_argument(
+        "--eta-motor",
+        type=float,
+        metavar="ETA",
+        help="also remove branch i's output on a motor several branches share where "
+        "S_im / sum_k S_km < ETA (the paper's motor level)",
+    )
+    decoupling.add_argument(
+        "--criterion",
+        choices=["strength", "ablation"],
+        default="strength",
+        help="strength: the paper's C_ij / C_jj < ETA; ablation: cut each connection whose "
+        "removal alone costs less than --max-loss of the return (one evaluation per connection)",
+    )
+    decoupling.add_argument(
+        "--max-loss",
+        type=float,
+        default=0.01,
+        metavar="FRACTION",
+        help="the ablation criterion's largest cost of one cut, as a fraction of the return",
+    )
+    by_hand = decoupling.add_mutually_exclusive_group()
+    by_hand.add_argument(
+        "--cut", metavar="A->B,...", help="cut exactly these connections (no criterion)"
+    )
+    by_hand.add_argument(
+        "--keep",
+        metavar="A->B,...",
+        help="keep only these connections between branches and cut every other ('' cuts all)",
+    )
+    decoupling.add_argument("--num-envs", type=positive_int, default=64, help="robots measured")
+    decoupling.add_argument(
+        "--steps", type=positive_int, help="control steps measured (default: one episode)"
+    )
+    decoupling.add_argument("--seed", type=int, default=1, help="seed of the measured rollouts")
+    decoupling.add_argument("--json", action="store_true", help="print the record as JSON")
+    decoupling.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> None:
+    """Decouples a demos run and prints its independent subsets."""
+    from mademos.decoupling import decouple_run
+
+    record = decouple_run(
+        args.run_dir,
+        args.eta,
+        args.eta_motor,
+        args.num_envs,
+        args.steps,
+        args.seed,
+        criterion=args.criterion,
+        max_loss=args.max_loss,
+        cut=args.cut,
+        keep=args.keep,
+    )
+    if args.json:
+        print(json.dumps(record, indent=2))
+        return
+    for cost in record["connection_costs"] or []:
+        print(
+            f"  {cost['from']}->{cost['to']}: cut alone, the return drops by "
+            f"{cost['return_lost']:.3f} ± {cost['return_lost_ci95']:.3f} "
+            f"({100 * cost['fraction_lost']:.1f}%)"
+        )
+    rule = f"eta {record['eta']}" if record["rule"] == "strength" else record["rule"]
+    print(
+        f"{rule}: removed {len(record['removed'])} of "
+        f"{len(record['branches']) * (len(record['branches']) - 1)} branch connections"
+        + (
+            f" and {len(record['removed_motors'])} shared-motor outputs"
+            if record["eta_motor"]
+            else ""
+        )
+    )
+    for number, subset in enumerate(record["subsets"], start=1):
+        print(f"  subset {number}: {', '.join(subset)}")
+    print(f"written: {Path(args.run_dir) / 'checkpoints' / 'decoupled.pt'}")

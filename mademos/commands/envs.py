@@ -1,0 +1,60 @@
+"""`mademos envs`: the registered envs: robot, ground, branches and the agents' sizes."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from mademos.commands.arguments import (
+    DefaultsShown,
+)
+
+
+def add(commands: argparse._SubParsersAction) -> None:
+    listing = commands.add_parser(
+        "envs", formatter_class=DefaultsShown, help="list the registered envs and their agents"
+    )
+    listing.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    listing.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> None:
+    """Lists the registered envs: robot, ground, branches and the agents' sizes."""
+    from mademos.envs.observations import ObservationLayout
+    from mademos.envs.registry import env_config, registered
+    from mademos.robot import Robot
+
+    rows = []
+    for name in registered():
+        config = env_config(name)
+        robot = Robot.resolve(config.robot, branches=config.branches, feet=config.feet)
+        layout = ObservationLayout(
+            robot.motors, robot.branches, config.commands.random, config.last_action != "none"
+        )
+        rows.append(
+            {
+                "env": name,
+                "robot": config.robot,
+                "terrain": config.terrain is not None,
+                "motors": robot.num_motors,
+                "global_obs": layout.global_dim,
+                "branches": {
+                    branch: {"obs": len(layout.branch_index[branch]), "motors": len(joints)}
+                    for branch, joints in robot.branches.items()
+                },
+            }
+        )
+    if args.json:
+        print(json.dumps(rows, indent=2))
+        return
+    print(
+        f"{'env':<24} {'robot':<14} {'ground':<8} {'motors':>6} {'obs':>4}  branches (obs/motors)"
+    )
+    for row in rows:
+        branches = ", ".join(f"{b} {s['obs']}/{s['motors']}" for b, s in row["branches"].items())
+        ground = "terrain" if row["terrain"] else "flat"
+        print(
+            f"{row['env']:<24} {row['robot']:<14} {ground:<8} {row['motors']:>6} "
+            f"{row['global_obs']:>4}  {branches}"
+        )
+    print("\nterrain: any URDF on the default terrain env (mademos train --urdf PATH)")

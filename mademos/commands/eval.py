@@ -1,0 +1,77 @@
+"""`mademos eval`: a run's deterministic policy evaluated."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from mademos.commands.arguments import (
+    DefaultsShown,
+    add_checkpoint_argument,
+    add_malfunction_arguments,
+    malfunction_overrides,
+    positive_int,
+)
+
+
+def add(commands: argparse._SubParsersAction) -> None:
+    evaluation = commands.add_parser(
+        "eval", formatter_class=DefaultsShown, help="evaluate a run's policy for one episode"
+    )
+    evaluation.add_argument("run_dir")
+    add_checkpoint_argument(evaluation)
+    evaluation.add_argument(
+        "--num-envs", type=positive_int, default=64, help="robots evaluated together"
+    )
+    evaluation.add_argument("--seed", type=int, default=1, help="episode k resets with SEED + k")
+    evaluation.add_argument(
+        "--terrain-level",
+        type=int,
+        metavar="ROW",
+        help="start every robot on this terrain row (default: the curriculum's starting rows)",
+    )
+    evaluation.add_argument(
+        "--episodes", type=positive_int, default=1, help="episodes of all robots"
+    )
+    add_malfunction_arguments(evaluation)
+    evaluation.add_argument(
+        "--by-term", action="store_true", help="also the return of each reward term"
+    )
+    evaluation.add_argument("--json", action="store_true", help="print the report as JSON")
+    evaluation.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> None:
+    """Evaluates a run's deterministic policy for one episode."""
+    from mademos.run import evaluate, load_run
+
+    run = load_run(args.run_dir, args.checkpoint)
+    broken = malfunction_overrides(args)
+    measured = evaluate(
+        run,
+        num_envs=args.num_envs,
+        seed=args.seed,
+        terrain_level=args.terrain_level,
+        episodes=args.episodes,
+        by_term=args.by_term,
+        **broken,
+    )
+    result = {
+        "env": run.config.env_name,
+        "algo": run.config.algo,
+        "checkpoint": args.checkpoint,
+        "num_envs": args.num_envs,
+        "episodes": args.episodes,
+        "seed": args.seed,
+        "terrain_level": args.terrain_level,
+        "malfunction": broken["malfunctions"][0] if broken else None,
+        **measured,
+        **run.checkpoint,
+    }
+    print(
+        json.dumps(result, indent=2)
+        if args.json
+        else "  ".join(
+            f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in result.items()
+        )
+    )

@@ -1,0 +1,35 @@
+"""`mademos export`: a run's policy as TorchScript or ONNX."""
+
+from __future__ import annotations
+
+import argparse
+
+from mademos.commands.arguments import (
+    DefaultsShown,
+    add_checkpoint_argument,
+)
+
+
+def add(commands: argparse._SubParsersAction) -> None:
+    exporting = commands.add_parser(
+        "export",
+        formatter_class=DefaultsShown,
+        help="a run's policy as TorchScript or ONNX (RUN/export/policy.pt and one per branch)",
+    )
+    exporting.add_argument("run_dir")
+    add_checkpoint_argument(exporting)
+    exporting.add_argument(
+        "--format",
+        choices=["torchscript", "onnx"],
+        default="torchscript",
+        help="TorchScript (.pt) or ONNX (.onnx, input obs, output action)",
+    )
+    exporting.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> None:
+    """Writes a run's policy (and its branch policies) as TorchScript or ONNX into RUN/export/."""
+    from mademos.export import export_run
+
+    for path in export_run(args.run_dir, args.checkpoint, args.format):
+        print(path)

@@ -1,0 +1,53 @@
+"""`mademos transfer`: a run's branches walking while a task's controller holds an object."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from mademos.commands.arguments import (
+    DefaultsShown,
+    add_checkpoint_argument,
+    positive_int,
+)
+
+
+def add(commands: argparse._SubParsersAction) -> None:
+    transferring = commands.add_parser(
+        "transfer",
+        formatter_class=DefaultsShown,
+        help="a run's branches walk while a task's controller holds an object (move box, ...)",
+    )
+    transferring.add_argument("run_dir")
+    transferring.add_argument(
+        "--task",
+        required=True,
+        help="a task env: humanoid_move_box, humanoid_move_stick, humanoid_hold_cup (or _flat)",
+    )
+    add_checkpoint_argument(transferring)
+    transferring.add_argument(
+        "--num-envs", type=positive_int, default=64, help="robots evaluated together"
+    )
+    transferring.add_argument(
+        "--episodes", type=positive_int, default=1, help="episodes of all robots"
+    )
+    transferring.add_argument("--seed", type=int, default=1, help="episode k resets with SEED + k")
+    transferring.add_argument("--json", action="store_true", help="print the result as JSON")
+    transferring.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> None:
+    """Evaluates a run's branches on a task, the task's controller driving the holding arms."""
+    from mademos.training.run_dir import RunDir
+    from mademos.transfer import summary_rows, transfer
+
+    result = transfer(
+        args.run_dir, args.task, args.checkpoint, args.episodes, args.num_envs, args.seed
+    )
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return
+    width = max(len(label) for label, _ in summary_rows(result))
+    for label, value in summary_rows(result):
+        print(f"{label:<{width}}  {value}")
+    print(f"written: {RunDir(args.run_dir).transfer_path(args.task, args.checkpoint)}")

@@ -1,0 +1,63 @@
+"""What runs recorded by earlier versions of mademos hold, turned into what today's reads.
+Every change of a run's record or checkpoint that old runs must survive is upgraded here, and
+only here: an old run then loads, evaluates and resumes as it trained.
+
+- Configs recorded before they held their env (`env` the env's name, `env_config` its
+  overrides): the env is rebuilt from today's registry, with a warning.
+- Configs recorded before DEMOS owned its settings (`ppo.demos_lambda`, `ppo.demos_p`,
+  `connection_threshold` and `decouple_at`): they move to `demos.*` in a demos run and are
+  dropped in any other, where they did nothing.
+- Checkpoints written before the collector kept its own state (`obs`, `episodes`).
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Mapping
+from typing import Any
+
+from mademos.envs.registry import env_config
+
+# the old key (section, name) -> DemosConfig's field
+DEMOS_KEYS = {
+    ("ppo", "demos_lambda"): "weight",
+    ("ppo", "demos_p"): "p",
+    (None, "connection_threshold"): "threshold",
+    (None, "decouple_at"): "decouple_at",
+}
+
+
+def upgrade_config(data: Mapping[str, Any], where: str) -> dict[str, Any]:
+    """A recorded training config (config.yaml or a checkpoint's `config`) in today's form."""
+    data = dict(data)
+    if isinstance(data.get("env"), str):
+        warnings.warn(
+            f"{where} was recorded before runs kept their env's config; its env "
+            f"'{data['env']}' is rebuilt from today's registry and may differ from the one it "
+            "trained on",
+            stacklevel=3,
+        )
+        name, overrides = data.pop("env"), data.pop("env_config", {}) or {}
+        data.update(env_name=name, env=env_config(name, overrides))
+    demos = {}
+    for (section, key), field in DEMOS_KEYS.items():
+        holder = data if section is None else dict(data.get(section) or {})
+        if key in holder:
+            demos[field] = holder.pop(key)
+            if section is not None:
+                data[section] = holder
+    if demos and data.get("algo") == "demos":
+        data["demos"] = {**demos, **(data.get("demos") or {})}
+    return data
+
+
+def upgrade_collector_state(payload: dict[str, Any]) -> dict[str, Any]:
+    """The collector's state in a checkpoint."""
+    if "collector" in payload or "obs" not in payload:
+        return payload["collector"]
+    episodes = payload["episodes"]
+    return {
+        "obs": payload["obs"],
+        "episode_returns": episodes["returns"],
+        "episode_lengths": episodes["lengths"],
+    }
