@@ -8,7 +8,6 @@ from importlib import resources
 from pathlib import Path
 
 NAMESPACE, VERSION = "mademos", 0
-DEFAULT_ENV = "humanoid_terrain"  # the main job's
 
 
 def env_config_dir() -> Path:

@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from mademos.defaults import EVAL_ROBOTS
 from mademos.errors import MademosError
 from mademos.run import evaluate, load_run
 from mademos.training import train_config
@@ -148,7 +149,7 @@ def compare(
     out: str | Path,
     flags: dict[str, Any] | None = None,
     assignments: dict[str, Any] | None = None,
-    num_envs: int = 64,
+    num_envs: int = EVAL_ROBOTS,
     episodes: int = 1,
 ) -> str:
     """Trains what is missing, then writes OUT/<env>-learning_curves.png,

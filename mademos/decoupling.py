@@ -33,6 +33,7 @@ from mademos.algos.decoupling import (
 )
 from mademos.algos.demos import ConnectionMeter, relative_strength
 from mademos.algos.registry import algorithm
+from mademos.defaults import EVAL_ROBOTS, EVAL_SEED
 from mademos.errors import MademosError
 from mademos.run import POLICY_THREADS, LoadedRun, ci95, evaluate, load_run
 from mademos.training import checkpoint as checkpoints
@@ -54,13 +55,18 @@ class Measurement:
 
 
 def measure_connections(
-    run: LoadedRun, num_envs: int = 64, steps: int | None = None, seed: int = 1
+    run: LoadedRun,
+    num_envs: int = EVAL_ROBOTS,
+    steps: int | None = None,
+    seed: int = EVAL_SEED,
+    p: float | None = None,
 ) -> Measurement:
     """Runs the run's deterministic policy (its mask applied) on `num_envs` robots of its own
     env for `steps` control steps (default: one episode) and measures C and S over every
-    step, as in training but without exploration noise."""
+    step, as in training but without exploration noise; C with L-`p` norms (default: the
+    run's `demos.p`)."""
     actor, normalizer = run.actor_critic.actor, run.actor_critic.obs_normalizer
-    meter = ConnectionMeter(actor.branch_motors, run.config.demos.p)
+    meter = ConnectionMeter(actor.branch_motors, run.config.demos.p if p is None else p)
     env = run.make_env(num_envs)  # the multi-agent view: each agent acts on every motor
     motors = list(env.robot.motors)
     try:
@@ -96,7 +102,7 @@ def parse_connections(text: str, agents: list[str], where: str) -> list[tuple[in
 
 
 def connection_costs(
-    run: LoadedRun, num_envs: int = 64, steps: int | None = None, seed: int = 1
+    run: LoadedRun, num_envs: int = EVAL_ROBOTS, steps: int | None = None, seed: int = EVAL_SEED
 ) -> list[dict[str, Any]]:
     """What each connection contributes: for every connection i -> j the run's mask still
     keeps, the return of a deterministic evaluation with only that connection cut, and the
@@ -139,13 +145,14 @@ def decouple_run(
     run_dir: str | Path,
     eta: float | None = None,
     eta_motor: float | None = None,
-    num_envs: int = 64,
+    num_envs: int = EVAL_ROBOTS,
     steps: int | None = None,
-    seed: int = 1,
+    seed: int = EVAL_SEED,
     criterion: str = "strength",
     max_loss: float = 0.01,
     cut: str | None = None,
     keep: str | None = None,
+    p: float | None = None,
 ) -> dict[str, Any]:
     """Decouples the run's last checkpoint and writes the result into the run; returns the
     record (also saved as decoupling.json and inside the decoupled checkpoint).
@@ -161,18 +168,11 @@ def decouple_run(
         max_loss: the ablation criterion's largest fraction of the return a cut may cost.
         cut: `A->B,...`: cut exactly these connections instead of a criterion.
         keep: `A->B,...`: keep only these connections between branches, cut all others.
+        p: measure C with L-p norms (default: the run's `demos.p`), e.g. to compare runs
+            trained with different p on one scale.
     """
     files = RunDir(run_dir)
-    if sum(x is not None for x in (cut, keep)) + (criterion != "strength") > 1:
-        raise MademosError("decouple: give one of --cut, --keep or --criterion ablation")
-    if criterion not in CRITERIA:
-        raise MademosError(f"decouple: criterion must be one of {', '.join(CRITERIA)}")
-    if (cut is not None or keep is not None) and (eta is not None or eta_motor is not None):
-        raise MademosError("decouple: --cut and --keep make the mask by hand; drop --eta")
-    if not 0 <= max_loss < 1:
-        raise MademosError(
-            f"decouple: max_loss is a fraction of the return in [0, 1), got {max_loss}"
-        )
+    rule = _rule(criterion, cut, keep, eta, eta_motor, max_loss)
     run = load_run(run_dir)
     if not algorithm(run.config.algo).measures_connections:
         raise MademosError(
@@ -182,22 +182,18 @@ def decouple_run(
     eta = run.config.demos.threshold if eta is None else eta
     if eta < 0 or (eta_motor is not None and eta_motor < 0):
         raise MademosError(f"decouple: thresholds must be >= 0, got eta {eta}, motor {eta_motor}")
-    measured = measure_connections(run, num_envs, steps, seed)
+    if p is not None and p < 1:
+        raise MademosError(f"decouple: p must be >= 1, got {p}")
+    measured = measure_connections(run, num_envs, steps, seed, p)
     actor = run.actor_critic.actor
-    agents, motors = list(actor.agents), measured.motors
+    agents = list(actor.agents)
     relative = relative_strength(measured.strength)
     costs = None
-    if cut is not None or keep is not None:
+    if rule in ("cut", "keep"):
         result = _by_hand(actor.branch_motors, actor.mask, agents, cut, keep)
-    elif criterion == "ablation":
+    elif rule == "ablation":
         costs = connection_costs(run, num_envs, steps, seed)
-        cheap = [
-            (agents.index(c["from"]), agents.index(c["to"]))
-            for c in costs
-            if c["fraction_lost"] < max_loss
-        ]
-        mask = cut_connections(actor.branch_motors, cheap, actor.mask)
-        result = Decoupling(mask, cheap, [], independent_subsets(mask))
+        result = _cheap_cut(actor.branch_motors, actor.mask, agents, costs, max_loss)
     else:
         try:
             result = decouple(
@@ -205,46 +201,114 @@ def decouple_run(
             )
         except ValueError as err:
             raise MademosError(f"decouple {files.path}: {err}") from err
-    rule = "cut" if cut is not None else "keep" if keep is not None else criterion
-    shared = (actor.branch_motors.sum(dim=0) > 1).nonzero().flatten().tolist()
     record = {
         "rule": rule,
         "eta": eta if rule == "strength" else None,
         "eta_motor": eta_motor,
         "max_loss": max_loss if rule == "ablation" else None,
+        "p": run.config.demos.p if p is None else p,
         "num_envs": num_envs,
         "steps": steps,
         "seed": seed,
-        "iteration": run.checkpoint["iteration"],
-        "env_steps": run.checkpoint["env_steps"],
+        **run.checkpoint,
+        **_strengths(measured, relative, actor.branch_motors, agents),
+        "connection_costs": costs,
+        **_outcome(result, agents, measured.motors),
+    }
+    _write(files, record, result.mask, actor.branch_motors, eta)
+    return record
+
+
+def _cheap_cut(
+    membership: torch.Tensor,
+    mask: torch.Tensor,
+    agents: list[str],
+    costs: list[dict[str, Any]],
+    max_loss: float,
+) -> Decoupling:
+    """The decoupling that cuts every connection whose `connection_costs` entry costs less
+    than `max_loss` of the return."""
+    cheap = [
+        (agents.index(c["from"]), agents.index(c["to"]))
+        for c in costs
+        if c["fraction_lost"] < max_loss
+    ]
+    new_mask = cut_connections(membership, cheap, mask)
+    return Decoupling(new_mask, cheap, [], independent_subsets(new_mask))
+
+
+def _rule(
+    criterion: str,
+    cut: str | None,
+    keep: str | None,
+    eta: float | None,
+    eta_motor: float | None,
+    max_loss: float,
+) -> str:
+    """Which rule the arguments ask for (strength, ablation, cut or keep); a clear error for
+    arguments that do not go together."""
+    if criterion not in CRITERIA:
+        raise MademosError(f"decouple: criterion must be one of {', '.join(CRITERIA)}")
+    if (cut is not None) + (keep is not None) + (criterion != "strength") > 1:
+        raise MademosError("decouple: give one of --cut, --keep or --criterion ablation")
+    if (cut is not None or keep is not None) and (eta is not None or eta_motor is not None):
+        raise MademosError("decouple: --cut and --keep make the mask by hand; drop --eta")
+    if not 0 <= max_loss < 1:
+        raise MademosError(
+            f"decouple: max_loss is a fraction of the return in [0, 1), got {max_loss}"
+        )
+    return "cut" if cut is not None else "keep" if keep is not None else criterion
+
+
+def _strengths(
+    measured: Measurement, relative: torch.Tensor, membership: torch.Tensor, agents: list[str]
+) -> dict[str, Any]:
+    """The record's measured strengths: C_ij / C_jj, C_ij and S_im of the shared motors."""
+    shared = (membership.sum(dim=0) > 1).nonzero().flatten().tolist()
+    return {
         "branches": agents,
         "relative_strength": relative.tolist(),
         "strength": measured.strength.tolist(),
         "motor_strength": {
-            motors[m]: {a: float(measured.motor[i, m]) for i, a in enumerate(agents)}
+            measured.motors[m]: {a: float(measured.motor[i, m]) for i, a in enumerate(agents)}
             for m in shared
         },
-        "connection_costs": costs,
+    }
+
+
+def _outcome(result: Decoupling, agents: list[str], motors: list[str]) -> dict[str, Any]:
+    """The record's removed connections and outputs, subsets and mask."""
+    return {
         "removed": [[agents[i], agents[j]] for i, j in result.removed],
         "removed_motors": [[agents[i], motors[m]] for i, m in result.removed_motors],
         "subsets": subset_names(result.subsets, agents),
         "mask": result.mask.tolist(),
     }
+
+
+def _write(
+    files: RunDir,
+    record: dict[str, Any],
+    mask: torch.Tensor,
+    membership: torch.Tensor,
+    eta: float,
+) -> None:
+    """The decoupled checkpoint (the last one with the new mask and the record), the record
+    as decoupling.json and the heatmap."""
     payload = checkpoints.load(files.checkpoint("last"))
-    payload["policy"]["actor.mask"] = result.mask.clone()
+    payload["policy"]["actor.mask"] = mask.clone()
     payload["decoupling"] = record
     checkpoints.save_atomic(payload, files.checkpoint(DECOUPLED))
     with atomic_open(files.decoupling_path) as handle:
         json.dump(record, handle, indent=2)
     decoupling_heatmap(
         np.asarray(record["relative_strength"]),
-        result.mask.numpy(),
-        actor.branch_motors.numpy(),
-        agents,
+        mask.numpy(),
+        membership.numpy(),
+        record["branches"],
         eta,
         files.plot("decoupling.png"),
     )
-    return record
 
 
 def _by_hand(

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from mademos.config import merge
+from mademos.defaults import EVAL_SEED
 from mademos.envs.rendering import RobotCamera
 from mademos.errors import MademosError
 from mademos.run import load_run
@@ -30,7 +31,7 @@ def render_run(
     checkpoint: str = "last",
     seconds: float = 10.0,
     fps: int = 25,
-    seed: int = 1,
+    seed: int = EVAL_SEED,
     task: str | None = None,
     robots: int = 1,
     overlay: bool = True,

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from mademos.defaults import EVAL_ROBOTS, EVAL_SEED
 from mademos.errors import MademosError
 from mademos.run import evaluate, load_run
 from mademos.training.atomic import atomic_open
@@ -46,9 +47,9 @@ def sweep(
     malfunction: dict[str, Any],
     levels: Sequence[float],
     out: str | Path,
-    num_envs: int = 64,
+    num_envs: int = EVAL_ROBOTS,
     episodes: int = 1,
-    seed: int = 1,
+    seed: int = EVAL_SEED,
 ) -> list[dict[str, Any]]:
     """Evaluates every policy of `run_dirs` with `malfunction` (kind, motors or branch) at each
     level; writes OUT/robustness.csv and OUT/robustness.png and returns the rows.

@@ -19,6 +19,7 @@ from mademos.algos.decoupling import independent_subsets, subset_names
 from mademos.algos.ppo import ActorCritic
 from mademos.algos.registry import algorithm
 from mademos.config import merge
+from mademos.defaults import EVAL_ROBOTS, EVAL_SEED
 from mademos.envs.locomotion import LocomotionEnv
 from mademos.envs.multiagent import BatchedMultiAgentEnv, merge_observations
 from mademos.envs.pettingzoo_env import MademosParallelEnv
@@ -230,9 +231,9 @@ def load_run(run_dir: str | Path, checkpoint: str = "last") -> LoadedRun:
 
 def evaluate(
     run: LoadedRun,
-    num_envs: int = 64,
+    num_envs: int = EVAL_ROBOTS,
     seconds: float | None = None,
-    seed: int = 1,
+    seed: int = EVAL_SEED,
     terrain_level: int | None = None,
     episodes: int = 1,
     make_policy: Callable[[BatchedMultiAgentEnv], Callable[[Observations], Observations]]

@@ -23,6 +23,7 @@ import numpy as np
 
 from mademos.algos.registry import algorithm
 from mademos.config import difference, to_dict
+from mademos.defaults import EVAL_ROBOTS, EVAL_SEED
 from mademos.envs.controllers import PostureController, grasp_controller
 from mademos.envs.multiagent import BatchedMultiAgentEnv
 from mademos.envs.registry import env_config, load_env_dict, registered
@@ -130,8 +131,8 @@ def transfer(
     task: str,
     checkpoint: str = "last",
     episodes: int = 1,
-    num_envs: int = 64,
-    seed: int = 1,
+    num_envs: int = EVAL_ROBOTS,
+    seed: int = EVAL_SEED,
     seconds: float | None = None,
 ) -> dict[str, Any]:
     """Evaluates a run on a task: its own branches walk, the task's grasp controller drives

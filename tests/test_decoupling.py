@@ -93,6 +93,16 @@ def test_the_cli_prints_the_subsets(demos_run, capsys):
     assert "subset 4: RR_leg" in out
 
 
+def test_strengths_measured_with_another_p(demos_run):
+    """`p=1` measures C with L1 norms: never below the L2 norms of the same outputs."""
+    l2 = decouple_run(demos_run, eta=0.0, **QUICK)
+    l1 = decouple_run(demos_run, eta=0.0, p=1.0, **QUICK)
+    assert l2["p"] == 2.0 and l1["p"] == 1.0
+    assert np.all(np.asarray(l1["strength"]) >= np.asarray(l2["strength"]) - 1e-7)
+    assert not np.allclose(l1["strength"], l2["strength"])
+    assert main(["decouple", str(demos_run), "--p", "0.5", *("--num-envs", "2")]) == 2
+
+
 def test_keep_nothing_cuts_every_connection_and_cut_cuts_exactly_the_listed(demos_run):
     alone = decouple_run(demos_run, keep="", **QUICK)
     assert alone["rule"] == "keep" and alone["subsets"] == [[leg] for leg in LEGS]

@@ -24,7 +24,13 @@ SOURCES = {
 LAYERS = [
     (
         "base",
-        ("mademos.errors", "mademos.config", "mademos.gl_backend", "mademos.catalog"),
+        (
+            "mademos.errors",
+            "mademos.config",
+            "mademos.gl_backend",
+            "mademos.catalog",
+            "mademos.defaults",
+        ),
         ("mujoco", "torch"),
     ),
     ("robot", ("mademos.robot",), ("mujoco", "torch")),

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from mademos.algos.names import DEFAULT_ALGO, NAMES, SUMMARIES
-from mademos.catalog import DEFAULT_ENV
+from mademos.defaults import DEFAULT_ENV
 from mademos.errors import MademosError
 
 

@@ -13,6 +13,7 @@ from mademos.commands.arguments import (
     number_list,
     positive_int,
 )
+from mademos.defaults import EVAL_ROBOTS
 
 
 def add(commands: argparse._SubParsersAction) -> None:
@@ -35,7 +36,7 @@ def add(commands: argparse._SubParsersAction) -> None:
     comparison.add_argument("--steps", type=positive_int, help="env steps per run")
     comparison.add_argument("--num-envs", type=positive_int, help="robots per training run")
     comparison.add_argument(
-        "--eval-envs", type=positive_int, default=64, help="robots per evaluation"
+        "--eval-envs", type=positive_int, default=EVAL_ROBOTS, help="robots per evaluation"
     )
     comparison.add_argument(
         "--episodes", type=positive_int, default=1, help="evaluation episodes of all robots"

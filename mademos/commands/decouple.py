@@ -10,6 +10,7 @@ from mademos.commands.arguments import (
     DefaultsShown,
     positive_int,
 )
+from mademos.defaults import EVAL_ROBOTS, EVAL_SEED
 
 
 def add(commands: argparse._SubParsersAction) -> None:
@@ -55,11 +56,21 @@ def add(commands: argparse._SubParsersAction) -> None:
         metavar="A->B,...",
         help="keep only these connections between branches and cut every other ('' cuts all)",
     )
-    decoupling.add_argument("--num-envs", type=positive_int, default=64, help="robots measured")
+    decoupling.add_argument(
+        "--num-envs", type=positive_int, default=EVAL_ROBOTS, help="robots measured"
+    )
     decoupling.add_argument(
         "--steps", type=positive_int, help="control steps measured (default: one episode)"
     )
-    decoupling.add_argument("--seed", type=int, default=1, help="seed of the measured rollouts")
+    decoupling.add_argument(
+        "--seed", type=int, default=EVAL_SEED, help="seed of the measured rollouts"
+    )
+    decoupling.add_argument(
+        "--p",
+        type=float,
+        help="measure C with L-p norms of this p (default: the run's demos.p), to compare runs "
+        "trained with different p on one scale",
+    )
     decoupling.add_argument("--json", action="store_true", help="print the record as JSON")
     decoupling.set_defaults(run=run)
 
@@ -79,6 +90,7 @@ def run(args: argparse.Namespace) -> None:
         max_loss=args.max_loss,
         cut=args.cut,
         keep=args.keep,
+        p=args.p,
     )
     if args.json:
         print(json.dumps(record, indent=2))

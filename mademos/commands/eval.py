@@ -12,6 +12,7 @@ from mademos.commands.arguments import (
     malfunction_overrides,
     positive_int,
 )
+from mademos.defaults import EVAL_ROBOTS, EVAL_SEED
 
 
 def add(commands: argparse._SubParsersAction) -> None:
@@ -21,9 +22,11 @@ def add(commands: argparse._SubParsersAction) -> None:
     evaluation.add_argument("run_dir")
     add_checkpoint_argument(evaluation)
     evaluation.add_argument(
-        "--num-envs", type=positive_int, default=64, help="robots evaluated together"
+        "--num-envs", type=positive_int, default=EVAL_ROBOTS, help="robots evaluated together"
     )
-    evaluation.add_argument("--seed", type=int, default=1, help="episode k resets with SEED + k")
+    evaluation.add_argument(
+        "--seed", type=int, default=EVAL_SEED, help="episode k resets with SEED + k"
+    )
     evaluation.add_argument(
         "--terrain-level",
         type=int,

@@ -11,6 +11,7 @@ from mademos.commands.arguments import (
     malfunction_overrides,
     positive_int,
 )
+from mademos.defaults import EVAL_SEED
 
 
 def add(commands: argparse._SubParsersAction) -> None:
@@ -24,7 +25,7 @@ def add(commands: argparse._SubParsersAction) -> None:
     add_checkpoint_argument(rendering)
     rendering.add_argument("--seconds", type=float, default=10.0, help="length of the video")
     rendering.add_argument("--fps", type=positive_int, default=25, help="frames per second")
-    rendering.add_argument("--seed", type=int, default=1, help="the first episode's seed")
+    rendering.add_argument("--seed", type=int, default=EVAL_SEED, help="the first episode's seed")
     rendering.add_argument(
         "--task", help="carry a task's object (humanoid_move_box, ...), as `transfer` does"
     )

@@ -12,6 +12,7 @@ from mademos.commands.arguments import (
     broken_motors,
     positive_int,
 )
+from mademos.defaults import EVAL_ROBOTS, EVAL_SEED
 
 
 def add(commands: argparse._SubParsersAction) -> None:
@@ -25,12 +26,14 @@ def add(commands: argparse._SubParsersAction) -> None:
     # Python < 3.13 takes `--levels -0.4,0,0.4` for an option, as the list is no plain number
     robustness._negative_number_matcher = re.compile(r"^-\.?\d")
     robustness.add_argument(
-        "--num-envs", type=positive_int, default=64, help="robots per evaluation"
+        "--num-envs", type=positive_int, default=EVAL_ROBOTS, help="robots per evaluation"
     )
     robustness.add_argument(
         "--episodes", type=positive_int, default=1, help="episodes of all robots per level"
     )
-    robustness.add_argument("--seed", type=int, default=1, help="episode k resets with SEED + k")
+    robustness.add_argument(
+        "--seed", type=int, default=EVAL_SEED, help="episode k resets with SEED + k"
+    )
     robustness.add_argument("--out", required=True, help="directory for robustness.csv/.png")
     robustness.set_defaults(run=run)
 

@@ -10,6 +10,7 @@ from mademos.commands.arguments import (
     add_checkpoint_argument,
     positive_int,
 )
+from mademos.defaults import EVAL_ROBOTS, EVAL_SEED
 
 
 def add(commands: argparse._SubParsersAction) -> None:
@@ -26,12 +27,14 @@ def add(commands: argparse._SubParsersAction) -> None:
     )
     add_checkpoint_argument(transferring)
     transferring.add_argument(
-        "--num-envs", type=positive_int, default=64, help="robots evaluated together"
+        "--num-envs", type=positive_int, default=EVAL_ROBOTS, help="robots evaluated together"
     )
     transferring.add_argument(
         "--episodes", type=positive_int, default=1, help="episodes of all robots"
     )
-    transferring.add_argument("--seed", type=int, default=1, help="episode k resets with SEED + k")
+    transferring.add_argument(
+        "--seed", type=int, default=EVAL_SEED, help="episode k resets with SEED + k"
+    )
     transferring.add_argument("--json", action="store_true", help="print the result as JSON")
     transferring.set_defaults(run=run)
 

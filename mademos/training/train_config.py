@@ -22,8 +22,8 @@ from mademos.algos.demos import DemosConfig
 from mademos.algos.names import DEFAULT_ALGO
 from mademos.algos.ppo import PPOConfig
 from mademos.algos.registry import ALGORITHMS, algorithm
-from mademos.catalog import DEFAULT_ENV
 from mademos.config import build, load_yaml, merge, set_dotted
+from mademos.defaults import DEFAULT_ENV
 from mademos.envs.config import EnvConfig
 from mademos.envs.registry import env_config
 from mademos.errors import ConfigError

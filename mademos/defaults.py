@@ -1,0 +1,11 @@
+"""One named default per recurring choice, known without importing anything heavy (the command
+line's help shows them).
+
+- The evaluation every report uses: `EVAL_ROBOTS` robots, episode k reset with seed
+  `EVAL_SEED + k` (the training seeds are 0, 1, 2, ...; evaluation starts elsewhere).
+- `DEFAULT_ENV`: the main job's env.
+"""
+
+EVAL_ROBOTS = 64
+EVAL_SEED = 1
+DEFAULT_ENV = "humanoid_terrain"
