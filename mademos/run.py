@@ -264,73 +264,86 @@ def evaluate(
     # the multi-agent view the run trained in: it reports what an env with `last_action: own`
     # observes
     env = run.make_env(num_envs, view="agents", **env_overrides)
-    robots, first = env.env, env.agents[0]
+    robots = env.env
     holds = robots.held_object is not None
     try:
         policy = run.policy if make_policy is None else make_policy(env)
         options = None if terrain_level is None else {"terrain_level": terrain_level}
         if steps is None:
             steps = robots.max_episode_steps if seconds is None else round(seconds / robots.dt)
-        velocity, returns, alive_steps, upright, target = [], [], [], [], []
-        term_returns: dict[str, list[np.ndarray]] = {name: [] for name in robots.reward_names}
-        kept_object, unspilled = [], []
+        episodes_run, target = [], []
         for episode in range(episodes):
             try:
                 obs, _ = env.reset(seed=seed + episode, options=options)
             except ValueError as err:
                 raise MademosError(f"env '{run.config.env_name}': {err}") from err
-            fell = np.zeros(num_envs, dtype=bool)
-            moved, earned, alive_for = np.zeros(num_envs), np.zeros(num_envs), np.zeros(num_envs)
-            dropped, spilled = np.zeros(num_envs, dtype=bool), np.zeros(num_envs, dtype=bool)
-            earned_by_term = {name: np.zeros(num_envs) for name in term_returns if by_term}
             target.append(float(robots.commands.values[:, 0].mean()))
-            for _ in range(steps):
-                obs, rewards, terminations, _, infos = env.step(policy(obs))
-                reward, terminated, info = rewards[first], terminations[first], infos[first]
-                alive = ~fell
-                moved += np.where(alive, info["forward_velocity"], 0.0)
-                earned += np.where(alive, reward, 0.0)
-                for name, sums in earned_by_term.items():
-                    sums += np.where(alive, info["reward_terms"][name], 0.0)
-                alive_for += alive
-                if holds:  # while the robot is up: after a fall the env starts its next episode
-                    dropped |= alive & info["dropped"]
-                    spilled |= alive & info["spilled"]
-                fell |= terminated
-            velocity.append(moved)
-            returns.append(earned)
-            for name, sums in earned_by_term.items():
-                term_returns[name].append(sums)
-            alive_steps.append(alive_for)
-            upright.append(~fell)
-            kept_object.append(~dropped)
-            unspilled.append(~spilled)
+            episodes_run.append(_episode(env, obs, policy, steps, by_term, holds))
     finally:
         env.close()
-    moved, earned = np.concatenate(velocity), np.concatenate(returns)
-    alive_for, standing = np.concatenate(alive_steps), np.concatenate(upright)
+    totals = {key: np.concatenate([e[key] for e in episodes_run]) for key in episodes_run[0]}
+    moved, earned, alive_for = totals["moved"], totals["earned"], totals["alive_for"]
     result = {
         "forward_velocity": float(moved.sum() / max(alive_for.sum(), 1.0)),
         "forward_velocity_ci95": ci95(moved / np.maximum(alive_for, 1.0)),
         "target_velocity": float(np.mean(target)),
-        **_rate("survival_rate", standing),
+        **_rate("survival_rate", totals["upright"]),
         "episode_return": float(earned.mean()),
         "episode_return_ci95": ci95(earned),
     }
     if by_term:
         result.update(
-            {
-                f"return_{name}": float(np.concatenate(sums).mean())
-                for name, sums in term_returns.items()
-            }
+            {f"return_{name}": float(totals[f"term/{name}"].mean()) for name in robots.reward_names}
         )
     if per_robot:
         result["episode_returns"] = earned.tolist()
     if holds:
-        result.update(_rate("object_held_rate", np.concatenate(kept_object)))
+        result.update(_rate("object_held_rate", totals["kept_object"]))
         if robots.config.held_object.spill_tilt is not None:
-            result.update(_rate("spill_rate", ~np.concatenate(unspilled)))
+            result.update(_rate("spill_rate", ~totals["unspilled"]))
     return result
+
+
+def _episode(
+    env: BatchedMultiAgentEnv,
+    obs: Observations,
+    policy: Callable[[Observations], Observations],
+    steps: int,
+    by_term: bool,
+    holds: bool,
+) -> dict[str, np.ndarray]:
+    """One episode of `steps` control steps from `obs`, each of the N robots counted while it
+    is up: its forward velocity summed (`moved`), its return (`earned`, and `term/<name>` per
+    reward term with `by_term`), its steps up (`alive_for`), whether it stayed `upright` and,
+    for a held object, whether it was `kept_object` and `unspilled`; each [N]."""
+    robots, first = env.env, env.agents[0]
+    num_envs = robots.num_envs
+    fell = np.zeros(num_envs, dtype=bool)
+    moved, earned, alive_for = np.zeros(num_envs), np.zeros(num_envs), np.zeros(num_envs)
+    dropped, spilled = np.zeros(num_envs, dtype=bool), np.zeros(num_envs, dtype=bool)
+    earned_by_term = {name: np.zeros(num_envs) for name in robots.reward_names if by_term}
+    for _ in range(steps):
+        obs, rewards, terminations, _, infos = env.step(policy(obs))
+        reward, terminated, info = rewards[first], terminations[first], infos[first]
+        alive = ~fell
+        moved += np.where(alive, info["forward_velocity"], 0.0)
+        earned += np.where(alive, reward, 0.0)
+        for name, sums in earned_by_term.items():
+            sums += np.where(alive, info["reward_terms"][name], 0.0)
+        alive_for += alive
+        if holds:  # while the robot is up: after a fall the env starts its next episode
+            dropped |= alive & info["dropped"]
+            spilled |= alive & info["spilled"]
+        fell |= terminated
+    return {
+        "moved": moved,
+        "earned": earned,
+        "alive_for": alive_for,
+        "upright": ~fell,
+        "kept_object": ~dropped,
+        "unspilled": ~spilled,
+        **{f"term/{name}": sums for name, sums in earned_by_term.items()},
+    }
 
 
 def _rate(name: str, events: np.ndarray) -> dict[str, float]:
