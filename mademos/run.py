@@ -27,8 +27,8 @@ from mademos.errors import MademosError
 from mademos.training import checkpoint as checkpoints
 from mademos.training.policies import make_actor_critic
 from mademos.training.run_dir import RunDir
+from mademos.training.run_env import run_env
 from mademos.training.train_config import TrainConfig, from_record
-from mademos.training.trainer import make_env
 
 View = Literal["agents", "robots"]
 # one step of a few robots is too small to share between threads, and a second thread waiting
@@ -110,13 +110,13 @@ class LoadedRun:
         run's action mode), or `robots`, the batched env below it ([N, D] in, [N, n] out)."""
         if view not in ("agents", "robots"):
             raise ValueError(f"view must be 'agents' or 'robots', got {view!r}")
-        env = make_env(self.config, num_envs, **overrides)
+        env = run_env(self.config, num_envs, **overrides)
         return env if view == "agents" else env.env
 
     def parallel_env(self, render_mode: str | None = None, **overrides: Any) -> MademosParallelEnv:
         """One robot of the run's env as a PettingZoo ParallelEnv, in the run's action mode."""
         overrides = merge({"sim": {"nthread": 1}}, overrides)  # one robot: one thread
-        robot = make_env(self.config, 1, **overrides)
+        robot = run_env(self.config, 1, **overrides)
         return MademosParallelEnv(robot.env, robot.action_mode, render_mode)
 
     def policy(self, obs: Observations) -> Observations:
@@ -218,7 +218,7 @@ def load_run(run_dir: str | Path, checkpoint: str = "last") -> LoadedRun:
     with checkpoints.reading(path):
         config = from_record(payload["config"], where=f"{path}")
 
-    probe = make_env(config, 1)
+    probe = run_env(config, 1)
     actor_critic = make_actor_critic(config, probe)
     observation_index = dict(probe.observation_index)
     probe.close()

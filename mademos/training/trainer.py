@@ -22,9 +22,7 @@ from mademos.algos.freezing import FrozenBranches
 from mademos.algos.ppo import PPO
 from mademos.algos.registry import algorithm
 from mademos.algos.storage import RolloutStorage
-from mademos.config import build, merge, to_dict
-from mademos.envs.config import EnvConfig
-from mademos.envs.locomotion import LocomotionEnv
+from mademos.config import to_dict
 from mademos.envs.multiagent import BatchedMultiAgentEnv
 from mademos.errors import ConfigError
 from mademos.training import checkpoint
@@ -36,6 +34,7 @@ from mademos.training.old_records import upgrade_collector_state
 from mademos.training.plots import connection_grid, learning_curve, read_metrics
 from mademos.training.policies import make_actor_critic
 from mademos.training.run_dir import RunDir
+from mademos.training.run_env import run_env
 from mademos.training.stop_signals import StopRequest
 from mademos.training.train_config import COMPILE_MIN_ITERATIONS, RunRecord, TrainConfig
 
@@ -46,24 +45,6 @@ def pick_device(name: str) -> torch.device:
     if name == "cuda" and not torch.cuda.is_available():
         raise ConfigError("runner.device is 'cuda' but no GPU is available")
     return torch.device(name)
-
-
-def make_env(
-    config: TrainConfig, num_envs: int | None = None, **overrides: Any
-) -> BatchedMultiAgentEnv:
-    """The run's multi-agent env: its recorded env config with nested `overrides` merged in
-    (e.g. `terrain=None`, `sim={"nthread": 1}`), `num_envs` robots (default: the run's)."""
-    env_config = config.env
-    if overrides:
-        merged = merge(to_dict(config.env), overrides)
-        env_config = build(EnvConfig, merged, where=f"env '{config.env_name}'")
-    env = LocomotionEnv(
-        env_config,
-        num_envs=num_envs or config.runner.num_envs,
-        seed=config.runner.seed,
-        name=Path(config.env_name).stem,
-    )
-    return BatchedMultiAgentEnv(env, algorithm(config.algo).action_mode)
 
 
 class Trainer:
@@ -78,6 +59,8 @@ class Trainer:
             torchrun started, or this process alone. Every rank gets the same config and run
             directory; rank r seeds its robots and noise with seed + r, and only rank 0
             writes. Iterations count the steps of all ranks' robots.
+        env: the env to train in, as `run_env(config)` builds it (the trainer closes it);
+            default: built here, each process's physics threads its share of the cores.
     """
 
     def __init__(
@@ -86,6 +69,7 @@ class Trainer:
         run_dir: Path,
         resume: bool = False,
         group: Group | None = None,
+        env: BatchedMultiAgentEnv | None = None,
     ):
         if not resume:
             config = dataclasses.replace(config, record=RunRecord.now())
@@ -101,8 +85,10 @@ class Trainer:
         torch.manual_seed(r.seed)
         self.seed = r.seed + self.group.rank
         self.algorithm = algorithm(config.algo)
-        sim_share = {"sim": {"nthread": min(config.env.sim.nthread, share)}} if share else {}
-        self.env = make_env(config, **sim_share)
+        if env is None:
+            sim_share = {"sim": {"nthread": min(config.env.sim.nthread, share)}} if share else {}
+            env = run_env(config, **sim_share)
+        self.env = env
         self.actor_critic = make_actor_critic(config, self.env).to(self.device)
         self.frozen: FrozenBranches | None = None
         if config.init.from_run is not None and not resume:

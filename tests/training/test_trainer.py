@@ -13,6 +13,7 @@ from mademos.algos.acceleration import network_precision
 from mademos.cli import main
 from mademos.training import train_config
 from mademos.training.loggers import wandb_settings
+from mademos.training.run_env import run_env
 from mademos.training.train_config import COMPILE_MIN_ITERATIONS
 from mademos.training.trainer import Trainer, pick_device
 from tests.training.runs import TIMING, config, rows
@@ -151,6 +152,22 @@ def test_same_seed_same_run_bit_for_bit(tmp_path):
     other = Trainer(config("demos", iterations=1, **{**short, "runner.seed": 1}), tmp_path / "c")
     assert other.run_iteration()["reward"] != float(results[0][0]["reward"])
     other.close()
+
+
+def test_a_trainer_handed_its_env_trains_as_one_that_builds_it(tmp_path):
+    short = {"env.episode_length_s": 0.3}
+    results = []
+    for name in ("built", "handed"):
+        run_config = config("mappo", iterations=2, **short)
+        env = run_env(run_config) if name == "handed" else None
+        trainer = Trainer(run_config, tmp_path / name, env=env)
+        assert env is None or trainer.env is env
+        trainer.train()  # one after the other: both draw their action noise from torch's seed
+        trainer.close()
+        results.append(
+            [{k: v for k, v in r.items() if k not in TIMING} for r in rows(trainer.run_dir)]
+        )
+    assert results[0] == results[1]
 
 
 def test_demos_logs_motor_strength_for_motors_on_several_branches(tmp_path):
