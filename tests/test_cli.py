@@ -163,8 +163,10 @@ def test_cli_trains_evaluates_and_resumes_a_urdf_given_with_urdf(write_urdf, tmp
 
     urdf, run = write_urdf(TWO_LEGS), tmp_path / "run"
     quick = ["--num-envs", "4", "--set", "runner.progress=false"]
-    assert main(["train", "--urdf", str(urdf), *quick, "--steps", "96", "--run-dir", str(run)]) == 0
-    assert "has no reference gait: its style reward is gait_pose" in capsys.readouterr().err
+    assert main(["train", "--urdf", str(urdf), *quick, "--steps", "90", "--run-dir", str(run)]) == 0
+    err = capsys.readouterr().err
+    assert "has no reference gait: its style reward is gait_pose" in err
+    assert "for 96 steps (90 rounded up to whole iterations)" in err  # 4 robots x 24 steps
     saved = load_yaml(run / "config.yaml")
     assert saved["env_name"] == "terrain" and saved["env"]["robot"] == str(urdf.resolve())
     assert main(["train", "--resume", str(run), "--steps", "192"]) == 0

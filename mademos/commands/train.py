@@ -124,7 +124,7 @@ def _train(args: argparse.Namespace, trainer, run_dir: Path, quiet: bool) -> Non
         print(
             f"mademos: training {config.algo} on {config.env_name} with "
             f"{config.runner.num_envs} robots{processes(trainer)} for "
-            f"{config.runner.total_steps:,} steps -> {run_dir}",
+            f"{steps_said(trainer)} -> {run_dir}",
             file=sys.stderr,
         )
         trainer.train()
@@ -149,6 +149,13 @@ def _train(args: argparse.Namespace, trainer, run_dir: Path, quiet: bool) -> Non
 
         render_run(run_dir, run_dir / "plots" / "policy.gif", seconds=args.video, fps=12)
     print(run_dir)
+
+
+def steps_said(trainer) -> str:
+    """The steps the run trains: whole iterations, so `total_steps` rounded up, and said so."""
+    asked, trained = trainer.config.runner.total_steps, trainer.iterations * trainer.batch_steps
+    rounded = f" ({asked:,} rounded up to whole iterations)" if trained != asked else ""
+    return f"{trained:,} steps{rounded}"
 
 
 def processes(trainer) -> str:
