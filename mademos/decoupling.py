@@ -102,19 +102,26 @@ def parse_connections(text: str, agents: list[str], where: str) -> list[tuple[in
 
 
 def connection_costs(
-    run: LoadedRun, num_envs: int = EVAL_ROBOTS, steps: int | None = None, seed: int = EVAL_SEED
+    run: LoadedRun,
+    num_envs: int = EVAL_ROBOTS,
+    steps: int | None = None,
+    seed: int = EVAL_SEED,
+    episodes: int = 1,
 ) -> list[dict[str, Any]]:
     """What each connection contributes: for every connection i -> j the run's mask still
-    keeps, the return of a deterministic evaluation with only that connection cut, and the
-    return lost against the uncut policy's evaluation (robot by robot on the same starts)
-    with its 95% half-width. Restores the run's mask."""
+    keeps, the return of a deterministic evaluation (`episodes` episodes of `num_envs` robots)
+    with only that connection cut, and the return lost against the uncut policy's evaluation
+    (robot-episode by robot-episode on the same starts) with its 95% half-width. Restores the
+    run's mask."""
     actor = run.actor_critic.actor
     kept_mask = actor.mask.clone()
     owned = actor.branch_motors > 0
     agents = list(actor.agents)
 
     def returns() -> np.ndarray:
-        measured = evaluate(run, num_envs, seed=seed, steps=steps, per_robot=True)
+        measured = evaluate(
+            run, num_envs, seed=seed, episodes=episodes, steps=steps, per_robot=True
+        )
         return np.asarray(measured["episode_returns"])
 
     whole = returns()
@@ -153,6 +160,7 @@ def decouple_run(
     cut: str | None = None,
     keep: str | None = None,
     p: float | None = None,
+    episodes: int = 1,
 ) -> dict[str, Any]:
     """Decouples the run's last checkpoint and writes the result into the run; returns the
     record (also saved as decoupling.json and inside the decoupled checkpoint).
@@ -170,6 +178,7 @@ def decouple_run(
         keep: `A->B,...`: keep only these connections between branches, cut all others.
         p: measure C with L-p norms (default: the run's `demos.p`), e.g. to compare runs
             trained with different p on one scale.
+        episodes: episodes of every ablation evaluation (more resolve smaller costs).
     """
     files = RunDir(run_dir)
     rule = _rule(criterion, cut, keep, eta, eta_motor, max_loss)
@@ -192,7 +201,7 @@ def decouple_run(
     if rule in ("cut", "keep"):
         result = _by_hand(actor.branch_motors, actor.mask, agents, cut, keep)
     elif rule == "ablation":
-        costs = connection_costs(run, num_envs, steps, seed)
+        costs = connection_costs(run, num_envs, steps, seed, episodes)
         result = _cheap_cut(actor.branch_motors, actor.mask, agents, costs, max_loss)
     else:
         try:
@@ -206,6 +215,7 @@ def decouple_run(
         "eta": eta if rule == "strength" else None,
         "eta_motor": eta_motor,
         "max_loss": max_loss if rule == "ablation" else None,
+        "episodes": episodes if rule == "ablation" else None,
         "p": run.config.demos.p if p is None else p,
         "num_envs": num_envs,
         "steps": steps,

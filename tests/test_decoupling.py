@@ -133,6 +133,9 @@ def test_the_ablation_criterion_cuts_what_costs_less_than_its_bar(demos_run, cap
     assert most["removed"] == [
         [c["from"], c["to"]] for c in most["connection_costs"] if c["fraction_lost"] < 0.5
     ]
+    twice = decouple_run(demos_run, criterion="ablation", episodes=2, **QUICK)
+    first = [c["return_lost"] for c in record["connection_costs"]]
+    assert twice["episodes"] == 2 and [c["return_lost"] for c in twice["connection_costs"]] != first
     args = ["decouple", str(demos_run), "--criterion", "ablation", "--num-envs", "4"]
     assert main([*args, "--steps", "5"]) == 0
     out = capsys.readouterr().out

@@ -66,6 +66,12 @@ def add(commands: argparse._SubParsersAction) -> None:
         "--seed", type=int, default=EVAL_SEED, help="seed of the measured rollouts"
     )
     decoupling.add_argument(
+        "--episodes",
+        type=positive_int,
+        default=1,
+        help="with --criterion ablation: episodes of all robots per evaluation",
+    )
+    decoupling.add_argument(
         "--p",
         type=float,
         help="measure C with L-p norms of this p (default: the run's demos.p), to compare runs "
@@ -91,6 +97,7 @@ def run(args: argparse.Namespace) -> None:
         cut=args.cut,
         keep=args.keep,
         p=args.p,
+        episodes=args.episodes,
     )
     if args.json:
         print(json.dumps(record, indent=2))
