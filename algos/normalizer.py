@@ -46,12 +46,5 @@ class RunningNormalizer(nn.Module):
         self.var.copy_(torch.where(self.frozen, self.var, new_var))
         self.count.copy_(total)
 
-    def _load_from_state_dict(self, state_dict, prefix, *args, **kwargs):
-        # checkpoints written before the count became [1] hold it 0-dim
-        key = prefix + "count"
-        if key in state_dict and state_dict[key].dim() == 0:
-            state_dict[key] = state_dict[key].reshape(1)
-        super()._load_from_state_dict(state_dict, prefix, *args, **kwargs)
-
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return ((x - self.mean) / torch.sqrt(self.var + self.eps)).clamp(-self.clip, self.clip)

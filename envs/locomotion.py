@@ -637,10 +637,8 @@ class LocomotionEnv(gym.vector.VectorEnv):
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
-        """Restores a `state_dict` taken from an env with the same config and num_envs (or a
-        state saved before the env had parts)."""
-        if "sim" not in state:
-            state = state_from_before_parts(state)
+        """Restores a `state_dict` taken from an env with the same config and num_envs (an
+        older layout is upgraded first, by `mademos.training.old_records`)."""
         sim = state["sim"]
         if sim["state"].shape != self.sim.state.shape:
             raise ValueError(
@@ -747,28 +745,3 @@ class LocomotionEnv(gym.vector.VectorEnv):
     def clear_malfunctions(self) -> None:
         """Removes all motor noise and frees all stuck motors."""
         self.malfunctions.clear()
-
-
-def state_from_before_parts(flat: dict[str, Any]) -> dict[str, Any]:
-    """An env state saved as one flat dict (before the env had parts) in today's layout."""
-    episode = ("actions", "last_actions", "episode_step", "origins", "obs")
-    state = {
-        "sim": {"state": flat["sim_state"], "sensordata": flat["sensordata"]},
-        "episode": {name: flat[name] for name in episode},
-        "commands": {"values": flat["command"]},
-        "randomization": {
-            "drawn": flat["randomized"],
-            "variant": flat["variant"],
-            "friction": flat["variant_friction"],
-            "mass": flat["variant_mass"],
-        },
-        "malfunctions": {
-            "noise": flat["obs_noise"],
-            "stuck": flat["stuck_motors"],
-            "angle": flat["stuck_angle"],
-        },
-        "rng": flat["rng"],
-    }
-    if "levels" in flat:
-        state["curriculum"] = {"levels": flat["levels"]}
-    return state

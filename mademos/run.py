@@ -25,6 +25,7 @@ from mademos.envs.multiagent import BatchedMultiAgentEnv, merge_observations
 from mademos.envs.pettingzoo_env import MademosParallelEnv
 from mademos.errors import MademosError
 from mademos.training import checkpoint as checkpoints
+from mademos.training.old_records import upgrade_policy_state
 from mademos.training.policies import make_actor_critic
 from mademos.training.run_dir import RunDir
 from mademos.training.run_env import run_env
@@ -223,7 +224,7 @@ def load_run(run_dir: str | Path, checkpoint: str = "last") -> LoadedRun:
     observation_index = dict(probe.observation_index)
     probe.close()
     with checkpoints.reading(path):
-        actor_critic.load_state_dict(payload["policy"])
+        actor_critic.load_state_dict(upgrade_policy_state(payload["policy"]))
     actor_critic.eval()
     info = {"iteration": int(payload["iteration"]), "env_steps": int(payload["env_steps"])}
     return LoadedRun(config, actor_critic, info, observation_index, payload.get("decoupling"))

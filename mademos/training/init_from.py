@@ -10,6 +10,7 @@ from mademos.algos.freezing import reinitialize
 from mademos.algos.ppo import ActorCritic
 from mademos.errors import ConfigError
 from mademos.training import checkpoint
+from mademos.training.old_records import upgrade_policy_state
 from mademos.training.run_dir import RunDir
 from mademos.training.train_config import TrainConfig, from_record
 
@@ -36,6 +37,6 @@ def start_from(actor_critic: ActorCritic, config: TrainConfig) -> None:
         raise ConfigError(f"init.reinit: {config.algo} has no branch policies to start afresh")
     fresh = copy.deepcopy(actor) if init.reinit else None
     with checkpoint.reading(path):
-        actor_critic.load_state_dict(payload["policy"])
+        actor_critic.load_state_dict(upgrade_policy_state(payload["policy"]))
     if fresh is not None:
         reinitialize(actor, fresh, init.reinit, init.reinit_std)

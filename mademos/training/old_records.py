@@ -8,6 +8,8 @@ only here: an old run then loads, evaluates and resumes as it trained.
   `connection_threshold` and `decouple_at`): they move to `demos.*` in a demos run and are
   dropped in any other, where they did nothing.
 - Checkpoints written before the collector kept its own state (`obs`, `episodes`).
+- Env states saved as one flat dict, before the env had parts.
+- Policies saved while a normalizer's sample count was 0-dim, before it became [1].
 """
 
 from __future__ import annotations
@@ -15,6 +17,8 @@ from __future__ import annotations
 import warnings
 from collections.abc import Mapping
 from typing import Any
+
+import torch
 
 from mademos.envs.registry import env_config
 
@@ -60,4 +64,42 @@ def upgrade_collector_state(payload: dict[str, Any]) -> dict[str, Any]:
         "obs": payload["obs"],
         "episode_returns": episodes["returns"],
         "episode_lengths": episodes["lengths"],
+    }
+
+
+def upgrade_env_state(state: dict[str, Any]) -> dict[str, Any]:
+    """A checkpoint's env state (`LocomotionEnv.state_dict`)."""
+    return state if "sim" in state else env_state_from_before_parts(state)
+
+
+def env_state_from_before_parts(flat: dict[str, Any]) -> dict[str, Any]:
+    """An env state saved as one flat dict (before the env had parts) in today's layout."""
+    episode = ("actions", "last_actions", "episode_step", "origins", "obs")
+    state = {
+        "sim": {"state": flat["sim_state"], "sensordata": flat["sensordata"]},
+        "episode": {name: flat[name] for name in episode},
+        "commands": {"values": flat["command"]},
+        "randomization": {
+            "drawn": flat["randomized"],
+            "variant": flat["variant"],
+            "friction": flat["variant_friction"],
+            "mass": flat["variant_mass"],
+        },
+        "malfunctions": {
+            "noise": flat["obs_noise"],
+            "stuck": flat["stuck_motors"],
+            "angle": flat["stuck_angle"],
+        },
+        "rng": flat["rng"],
+    }
+    if "levels" in flat:
+        state["curriculum"] = {"levels": flat["levels"]}
+    return state
+
+
+def upgrade_policy_state(policy: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    """A checkpoint's networks and normalizers (`ActorCritic.state_dict`)."""
+    return {
+        key: value.reshape(1) if key.endswith("normalizer.count") and value.dim() == 0 else value
+        for key, value in policy.items()
     }

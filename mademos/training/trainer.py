@@ -30,7 +30,11 @@ from mademos.training.collector import RolloutCollector
 from mademos.training.distributed import Group
 from mademos.training.init_from import start_from
 from mademos.training.loggers import CsvLogger, SafeLogger, TensorBoardLogger, WandbLogger
-from mademos.training.old_records import upgrade_collector_state
+from mademos.training.old_records import (
+    upgrade_collector_state,
+    upgrade_env_state,
+    upgrade_policy_state,
+)
 from mademos.training.plots import connection_grid, learning_curve, read_metrics
 from mademos.training.policies import make_actor_critic
 from mademos.training.run_dir import RunDir
@@ -346,10 +350,10 @@ class Trainer:
             )
         own = saved[self.group.rank]
         with checkpoint.reading(path):
-            self.actor_critic.load_state_dict(payload["policy"])
+            self.actor_critic.load_state_dict(upgrade_policy_state(payload["policy"]))
             self.ppo.optimizer.load_state_dict(payload["optimizer"])
             self.ppo.learning_rate = payload["learning_rate"]
-            self.env.env.load_state_dict(own["env"])
+            self.env.env.load_state_dict(upgrade_env_state(own["env"]))
             self.collector.load_state_dict(upgrade_collector_state(own))
             torch.set_rng_state(own["torch_rng"])
             self.generator.set_state(own["generator"])

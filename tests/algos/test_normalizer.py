@@ -49,13 +49,3 @@ def test_compiled_update_matches_eager_count_included():
     for name, value in compiled.state_dict().items():
         torch.testing.assert_close(value, eager.state_dict()[name], msg=name)
     assert float(compiled.count) == 96
-
-
-def test_loads_a_checkpoint_with_a_zero_dim_count():
-    old = {"mean": torch.full((2,), 3.0), "var": torch.full((2,), 4.0), "count": torch.tensor(10.0)}
-    normalizer = RunningNormalizer(2)
-    normalizer.load_state_dict({**old, "count": old["count"].double()})
-    assert normalizer.count.shape == (1,) and float(normalizer.count) == 10
-    torch.testing.assert_close(
-        normalizer(torch.full((1, 2), 5.0)), torch.ones(1, 2), atol=1e-4, rtol=0
-    )

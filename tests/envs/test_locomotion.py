@@ -499,32 +499,3 @@ def test_a_loaded_state_continues_exactly_with_every_part_in_play():
     assert second.malfunctions.stuck.sum() == 1
     first.close()
     second.close()
-
-
-def test_a_state_saved_before_the_env_had_parts_still_loads():
-    env = make("quadruped_terrain", num_envs=3, seed=0, **RESUMED)
-    env.reset(seed=0)
-    env.motor_stuck("FL_calf_joint", -1.2)
-    stepped(env, 5, seed=1)
-    state = env.state_dict()
-    episode, randomization = state["episode"], state["randomization"]
-    flat = {  # how checkpoints before the parts held it
-        "sim_state": state["sim"]["state"],
-        "sensordata": state["sim"]["sensordata"],
-        **episode,
-        "command": state["commands"]["values"],
-        "randomized": randomization["drawn"],
-        "variant": randomization["variant"],
-        "variant_friction": randomization["friction"],
-        "variant_mass": randomization["mass"],
-        "obs_noise": state["malfunctions"]["noise"],
-        "stuck_motors": state["malfunctions"]["stuck"],
-        "stuck_angle": state["malfunctions"]["angle"],
-        "levels": state["curriculum"]["levels"],
-        "rng": state["rng"],
-    }
-    other = make("quadruped_terrain", num_envs=3, seed=4, **RESUMED)
-    other.load_state_dict(flat)
-    np.testing.assert_array_equal(stepped(other, 5, seed=2), stepped(env, 5, seed=2))
-    env.close()
-    other.close()
