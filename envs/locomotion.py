@@ -13,7 +13,8 @@ them in one call for every env without a held object.
 The env is composed of parts, each with its own state: `Kinematics` (reading the base and
 joints), `Commands`, `Randomization`, `Malfunctions`, the terrain `Curriculum`, and in the
 transfer tasks a `HeldObject`; the env's own is the episode bookkeeping (`EpisodeState`). Its
-`state_dict` is theirs together.
+`state_dict` is theirs together (`saved_state.SavedState`); Gymnasium's per-sub-env hooks are
+`vector_hooks.SharedEnvHooks`, and breaking motors is `malfunctions.BreakableMotors`.
 """
 
 from __future__ import annotations
@@ -28,26 +29,23 @@ import numpy as np
 from mademos.envs import compiled_task
 from mademos.envs.builder import TORQUE_PREFIX, add_plane, build_model
 from mademos.envs.commands import Commands
-from mademos.envs.config import EnvConfig, MalfunctionConfig
+from mademos.envs.config import EnvConfig
 from mademos.envs.curriculum import Curriculum
 from mademos.envs.gait import ReferenceGait
 from mademos.envs.held_object import HeldObject, ObjectInHands, ObjectQuantities
 from mademos.envs.kinematics import ALL, Index, Kinematics, projected_gravity
-from mademos.envs.malfunctions import Malfunctions
+from mademos.envs.malfunctions import BreakableMotors, Malfunctions
 from mademos.envs.observations import ObservationLayout, privileged_dim
 from mademos.envs.randomization import Randomization
 from mademos.envs.rendering import RobotCamera
 from mademos.envs.rewards import Rewards, StepQuantities
+from mademos.envs.saved_state import SavedState
 from mademos.envs.sim import BatchedSim
 from mademos.envs.step_info import StepInfo
 from mademos.envs.terrain import Terrain
+from mademos.envs.vector_hooks import SharedEnvHooks
 from mademos.errors import ConfigError
 from mademos.robot import Robot
-
-ADDED_LATER = (
-    "own_actions",
-    "reset_next",
-)  # EpisodeState fields older saved states lack (zeros then)
 
 
 @dataclasses.dataclass
@@ -92,13 +90,10 @@ class EpisodeState:
 
     def load_state_dict(self, state: dict[str, np.ndarray]) -> None:
         for f in dataclasses.fields(self):
-            if f.name in ADDED_LATER and f.name not in state:
-                getattr(self, f.name)[:] = 0  # a state saved before the field existed
-                continue
             getattr(self, f.name)[:] = state[f.name]
 
 
-class LocomotionEnv(gym.vector.VectorEnv):
+class LocomotionEnv(SharedEnvHooks, SavedState, BreakableMotors, gym.vector.VectorEnv):
     """A batch of robots following a velocity target.
 
     Attributes:
@@ -392,53 +387,6 @@ class LocomotionEnv(gym.vector.VectorEnv):
         self.sim.close()
         self.closed = True
 
-    def __getstate__(self) -> dict[str, Any]:
-        """What pickling and deepcopy keep: how to build the env again, and everything it has
-        done since (`state_dict`); MuJoCo's rollout threads are rebuilt on load."""
-        build = (
-            self.config,
-            self.num_envs,
-            None,
-            self.name,
-            self.render_mode,
-            self.metadata["autoreset_mode"],
-        )
-        return {"build": build, "state": self.state_dict(), "closed": self.closed}
-
-    def __setstate__(self, saved: dict[str, Any]) -> None:
-        self.__init__(*saved["build"])
-        self.load_state_dict(saved["state"])
-        if saved["closed"]:
-            self.close()
-
-    @property
-    def np_random(self) -> np.random.Generator:
-        """The env's random generator (commands, randomization, resets)."""
-        return self.rng
-
-    @np_random.setter
-    def np_random(self, value: np.random.Generator) -> None:
-        self.rng = value
-
-    def get_attr(self, name: str) -> tuple[Any, ...]:
-        """Attribute `name` for every robot: one value, as the robots share one env."""
-        return (getattr(self, name),) * self.num_envs
-
-    def set_attr(self, name: str, values: Any) -> None:
-        """Sets attribute `name`; every robot shares it, so `values` is one value or a list of
-        equal ones."""
-        if isinstance(values, (list, tuple)):
-            if any(v is not values[0] and v != values[0] for v in values):
-                raise ValueError(f"the robots share one env: '{name}' takes one value")
-            values = values[0]
-        setattr(self, name, values)
-
-    def call(self, name: str, *args: Any, **kwargs: Any) -> tuple[Any, ...]:
-        """Calls method `name` once (the robots share one env); its result for every robot."""
-        attribute = getattr(self, name)
-        result = attribute(*args, **kwargs) if callable(attribute) else attribute
-        return (result,) * self.num_envs
-
     # -- resets ------------------------------------------------------------------------------
 
     def _start_on_level(self, level: int) -> None:
@@ -611,52 +559,6 @@ class LocomotionEnv(gym.vector.VectorEnv):
             axis=1,
         ).astype(np.float32)
 
-    # -- resume -------------------------------------------------------------------------------
-
-    def parts(self) -> dict[str, Any]:
-        """The parts that hold state, by name: each has `state_dict` and `load_state_dict`."""
-        parts = {
-            "episode": self.episode,
-            "commands": self.commands,
-            "randomization": self.randomization,
-            "malfunctions": self.malfunctions,
-        }
-        if self.curriculum is not None:
-            parts["curriculum"] = self.curriculum
-        if self.held_object is not None:
-            parts["held_object"] = self.held_object
-        return parts
-
-    def state_dict(self) -> dict[str, Any]:
-        """Everything that evolves while the env runs, so that a resumed run continues
-        exactly: the physics, every part's state and the random generator."""
-        return {
-            "sim": {"state": self.sim.state.copy(), "sensordata": self.sim.sensordata.copy()},
-            **{name: part.state_dict() for name, part in self.parts().items()},
-            "rng": self.rng.bit_generator.state,
-        }
-
-    def load_state_dict(self, state: dict[str, Any]) -> None:
-        """Restores a `state_dict` taken from an env with the same config and num_envs (an
-        older layout is upgraded first, by `mademos.training.old_records`)."""
-        sim = state["sim"]
-        if sim["state"].shape != self.sim.state.shape:
-            raise ValueError(
-                f"saved env state is for {sim['state'].shape[0]} robots with state size "
-                f"{sim['state'].shape[1]}, this env has {self.sim.state.shape}"
-            )
-        if sim["sensordata"].shape != self.sim.sensordata.shape:
-            # the model's sensors changed (e.g. a state saved before torque sensors existed)
-            raise ValueError(
-                f"saved env state has {sim['sensordata'].shape[1]} sensor values per robot, "
-                f"this env's model has {self.sim.sensordata.shape[1]}"
-            )
-        self.sim.state[:] = sim["state"]
-        self.sim.sensordata[:] = sim["sensordata"]
-        for name, part in self.parts().items():
-            part.load_state_dict(state[name])
-        self.rng.bit_generator.state = state["rng"]
-
     # -- checks, and the malfunctions of robustness tests -------------------------------------
 
     def _checked_actions(self, actions: np.ndarray) -> np.ndarray:
@@ -703,45 +605,3 @@ class LocomotionEnv(gym.vector.VectorEnv):
         `last_action: own` observation (the multi-agent view calls this)."""
         self.episode.own_actions[:] = own
         self._own_reported = True
-
-    def _break(self, malfunction: MalfunctionConfig) -> None:
-        """Applies one configured malfunction; a motor or branch it names that the robot does
-        not have, or a stuck angle outside the joint's range, is a ConfigError."""
-        robot = self.robot
-        if malfunction.branch is not None:
-            if malfunction.branch not in robot.branches:
-                raise ConfigError(
-                    f"malfunctions: unknown branch '{malfunction.branch}'; branches: "
-                    f"{', '.join(robot.branches)}"
-                )
-            motors = list(robot.branches[malfunction.branch])
-        else:
-            motors = malfunction.motors
-        for motor in motors:
-            if motor not in robot.motors:
-                raise ConfigError(
-                    f"malfunctions: unknown motor '{motor}'; motors: {', '.join(robot.motors)}"
-                )
-            index = robot.motors.index(motor)
-            if malfunction.kind == "noise":
-                self.motor_noise(motor, malfunction.level)
-                continue
-            angle = self.default_pose[index] + malfunction.level
-            if not self.lower[index] <= angle <= self.upper[index]:
-                raise ConfigError(
-                    f"malfunctions: stuck level {malfunction.level} puts {motor} at {angle:.3f} "
-                    f"rad, outside its range [{self.lower[index]:.3f}, {self.upper[index]:.3f}]"
-                )
-            self.motor_stuck(motor, float(angle))
-
-    def motor_noise(self, motor: str, sigma: float) -> None:
-        """Adds Gaussian noise (std `sigma`) to that motor's observed position and velocity."""
-        self.malfunctions.add_noise(motor, sigma)
-
-    def motor_stuck(self, motor: str, angle: float) -> None:
-        """Holds that joint at `angle` whatever the policy commands (for every robot)."""
-        self.malfunctions.stick(motor, angle)
-
-    def clear_malfunctions(self) -> None:
-        """Removes all motor noise and frees all stuck motors."""
-        self.malfunctions.clear()

@@ -11,7 +11,9 @@ from typing import Any
 import numpy as np
 
 from mademos.envs.builder import STUCK_PREFIX
+from mademos.envs.config import MalfunctionConfig
 from mademos.envs.sim import BatchedSim
+from mademos.errors import ConfigError
 
 
 class Malfunctions:
@@ -97,3 +99,49 @@ class Malfunctions:
         self.noise[:], self.stuck[:], self.angle[:] = state["noise"], state["stuck"], state["angle"]
         for index in range(len(self.motors)):
             self._hold(index)
+
+
+class BreakableMotors:
+    """`LocomotionEnv`'s malfunction hooks: break a motor as a config says, or by hand."""
+
+    def _break(self, malfunction: MalfunctionConfig) -> None:
+        """Applies one configured malfunction; a motor or branch it names that the robot does
+        not have, or a stuck angle outside the joint's range, is a ConfigError."""
+        robot = self.robot
+        if malfunction.branch is not None:
+            if malfunction.branch not in robot.branches:
+                raise ConfigError(
+                    f"malfunctions: unknown branch '{malfunction.branch}'; branches: "
+                    f"{', '.join(robot.branches)}"
+                )
+            motors = list(robot.branches[malfunction.branch])
+        else:
+            motors = malfunction.motors
+        for motor in motors:
+            if motor not in robot.motors:
+                raise ConfigError(
+                    f"malfunctions: unknown motor '{motor}'; motors: {', '.join(robot.motors)}"
+                )
+            index = robot.motors.index(motor)
+            if malfunction.kind == "noise":
+                self.motor_noise(motor, malfunction.level)
+                continue
+            angle = self.default_pose[index] + malfunction.level
+            if not self.lower[index] <= angle <= self.upper[index]:
+                raise ConfigError(
+                    f"malfunctions: stuck level {malfunction.level} puts {motor} at {angle:.3f} "
+                    f"rad, outside its range [{self.lower[index]:.3f}, {self.upper[index]:.3f}]"
+                )
+            self.motor_stuck(motor, float(angle))
+
+    def motor_noise(self, motor: str, sigma: float) -> None:
+        """Adds Gaussian noise (std `sigma`) to that motor's observed position and velocity."""
+        self.malfunctions.add_noise(motor, sigma)
+
+    def motor_stuck(self, motor: str, angle: float) -> None:
+        """Holds that joint at `angle` whatever the policy commands (for every robot)."""
+        self.malfunctions.stick(motor, angle)
+
+    def clear_malfunctions(self) -> None:
+        """Removes all motor noise and frees all stuck motors."""
+        self.malfunctions.clear()

@@ -8,7 +8,8 @@ only here: an old run then loads, evaluates and resumes as it trained.
   `connection_threshold` and `decouple_at`): they move to `demos.*` in a demos run and are
   dropped in any other, where they did nothing.
 - Checkpoints written before the collector kept its own state (`obs`, `episodes`).
-- Env states saved as one flat dict, before the env had parts.
+- Env states saved as one flat dict, before the env had parts, or before the episode kept
+  `own_actions` and `reset_next` (zeros then).
 - Policies saved while a normalizer's sample count was 0-dim, before it became [1].
 """
 
@@ -18,6 +19,7 @@ import warnings
 from collections.abc import Mapping
 from typing import Any
 
+import numpy as np
 import torch
 
 from mademos.envs.registry import env_config
@@ -69,7 +71,15 @@ def upgrade_collector_state(payload: dict[str, Any]) -> dict[str, Any]:
 
 def upgrade_env_state(state: dict[str, Any]) -> dict[str, Any]:
     """A checkpoint's env state (`LocomotionEnv.state_dict`)."""
-    return state if "sim" in state else env_state_from_before_parts(state)
+    state = state if "sim" in state else env_state_from_before_parts(state)
+    episode = state["episode"]
+    if "own_actions" in episode and "reset_next" in episode:
+        return state
+    added = {
+        "own_actions": np.zeros_like(episode["actions"]),
+        "reset_next": np.zeros(len(episode["actions"]), dtype=bool),
+    }
+    return {**state, "episode": {**added, **episode}}
 
 
 def env_state_from_before_parts(flat: dict[str, Any]) -> dict[str, Any]:

@@ -73,6 +73,27 @@ def test_a_flat_env_state_from_before_parts_restores_as_todays():
     other.close()
 
 
+def test_an_episode_state_from_before_own_actions_and_reset_next_gets_zeros():
+    env = make("quadruped_flat", num_envs=2, seed=0)
+    env.reset(seed=0)
+    env.step(np.full((2, env.robot.num_motors), 0.2))
+    state = env.state_dict()
+    old = {
+        **state,
+        "episode": {
+            k: v for k, v in state["episode"].items() if k not in ("own_actions", "reset_next")
+        },
+    }
+    upgraded = upgrade_env_state(old)
+    assert np.all(upgraded["episode"]["own_actions"] == 0)
+    assert upgraded["episode"]["reset_next"].dtype == bool
+    other = make("quadruped_flat", num_envs=2, seed=3)
+    other.load_state_dict(upgraded)
+    np.testing.assert_array_equal(other.episode.actions, env.episode.actions)
+    env.close()
+    other.close()
+
+
 def test_a_normalizers_0_dim_count_is_upgraded_and_loads():
     saved = RunningNormalizer(4)
     saved.update(torch.randn(10, 4))
