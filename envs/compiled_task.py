@@ -105,7 +105,7 @@ class CompiledTask:
             (reward [N], weighted terms [T, N] in the config's order, fell [N] bool, forward
             velocity [N] in the base frame).
         """
-        return _evaluate(*step, *self.constants)
+        return _evaluate(step, self.constants)
 
 
 @numba.njit(cache=True)
@@ -146,38 +146,15 @@ def _rotation(qpos: np.ndarray, start: int) -> np.ndarray:
 
 
 @numba.njit(cache=True)
-def _evaluate(
-    state,
-    sensordata,
-    actions,
-    last_actions,
-    observed_actions,
-    episode_step,
-    command,
-    ground,
-    q_noise,
-    qd_noise,
-    obs,
-    qpos_ids,
-    qvel_ids,
-    base,
-    torque_sensors,
-    foot_sensors,
-    penalized_sensors,
-    terminal_sensors,
-    gait_pose,
-    amplitude,
-    joint_phase,
-    foot_phase,
-    term_ids,
-    weights,
-    soft_lower,
-    soft_upper,
-    scalars,
-    offsets,
-    default_pose,
-):
-    num_robots, n, num_feet = state.shape[0], len(qpos_ids), len(foot_sensors)
+def _evaluate(step, constants):
+    """`CompiledTask.evaluate`'s kernel: `step`, the step's arrays, and `constants`, the env's
+    (the orders of `CompiledTask.evaluate` and of `CompiledTask.constants`)."""
+    state, sensordata, actions, last_actions, observed_actions, episode_step = step[:6]
+    command, ground, q_noise, qd_noise, obs = step[6:]
+    qpos_ids, qvel_ids, base, torque_sensors, foot_sensors, penalized_sensors = constants[:6]
+    terminal_sensors, gait_pose, amplitude, joint_phase, foot_phase = constants[6:11]
+    term_ids, weights, soft_lower, soft_upper, scalars, offsets, default_pose = constants[11:]
+    num_robots = state.shape[0]
     dt, period, duty, tracking, pose_kernel, only_positive = scalars[:6]
     upright, min_height, vel_scale = scalars[6], scalars[7], scalars[8]
     reward = np.zeros(num_robots)
@@ -187,52 +164,32 @@ def _evaluate(
     values = np.empty(len(TERMS))
     for k in range(num_robots):
         s, sensors = state[k], sensordata[k]
-        rotation = _rotation(s, base[0])
-        v = np.empty(3)
-        for j in range(3):  # world -> base frame: v_base = R^T v_world
-            v[j] = (
-                s[base[1]] * rotation[0, j]
-                + s[base[1] + 1] * rotation[1, j]
-                + s[base[1] + 2] * rotation[2, j]
-            )
-        wx, wy, wz = s[base[1] + 3], s[base[1] + 4], s[base[1] + 5]
-        gx, gy, gz = -rotation[2, 0], -rotation[2, 1], -rotation[2, 2]
+        v, angular, gravity = _base_motion(s, base)
         phase = np.mod(episode_step[k] * dt / period, 1.0)
 
-        torques = 0.0
-        action_rate = 0.0
-        limits = 0.0
-        pose_error = 0.0
-        for i in range(n):
-            q = s[qpos_ids[i]]
-            torque = sensors[torque_sensors[i]]
-            change = actions[k, i] - last_actions[k, i]
-            torques += torque * torque
-            action_rate += change * change
-            limits += max(soft_lower[i] - q, 0.0) + max(q - soft_upper[i], 0.0)
-            reference = gait_pose[i] + amplitude[i] * np.sin(2 * np.pi * (phase + joint_phase[i]))
-            pose_error += (q - reference) ** 2
-        on_pattern = 0
-        for f in range(num_feet):
-            touching = sensors[foot_sensors[f]] > 0
-            stance = np.mod(phase + foot_phase[f], 1.0) < duty
-            on_pattern += touching == stance
-        body_contacts = 0
-        for c in range(len(penalized_sensors)):
-            body_contacts += sensors[penalized_sensors[c]] > 0
-
-        ex, ey, eyaw = command[k, 0] - v[0], command[k, 1] - v[1], command[k, 2] - wz
-        values[0] = np.exp((ex * ex + ey * ey) * tracking)
-        values[1] = np.exp(eyaw * eyaw * tracking)
-        values[2] = v[2] ** 2
-        values[3] = wx * wx + wy * wy
-        values[4] = gx * gx + gy * gy
-        values[5] = torques
-        values[6] = action_rate
-        values[7] = limits
-        values[8] = float(body_contacts)
-        values[9] = np.exp(pose_error * pose_kernel)
-        values[10] = on_pattern * (1.0 / num_feet) if num_feet else 0.0
+        _term_values(
+            values,
+            s,
+            sensors,
+            actions[k],
+            last_actions[k],
+            v,
+            angular,
+            gravity,
+            phase,
+            command[k],
+            qpos_ids,
+            torque_sensors,
+            foot_sensors,
+            penalized_sensors,
+            gait_pose,
+            amplitude,
+            joint_phase,
+            foot_phase,
+            soft_lower,
+            soft_upper,
+            (tracking, pose_kernel, duty),
+        )
         total = 0.0
         for t in range(len(term_ids)):
             terms[t, k] = weights[t] * values[term_ids[t]]
@@ -242,23 +199,142 @@ def _evaluate(
         touched = False
         for c in range(len(terminal_sensors)):
             touched |= sensors[terminal_sensors[c]] > 0
-        fell[k] = gz > upright or s[base[0] + 2] - ground[k] < min_height or touched
+        fell[k] = gravity[2] > upright or s[base[0] + 2] - ground[k] < min_height or touched
         forward[k] = v[0]
 
-        o = obs[k]
-        if offsets[0] >= 0:
-            o[offsets[0]], o[offsets[0] + 1], o[offsets[0] + 2] = gx, gy, gz
-        if offsets[1] >= 0:
-            angle = 2 * np.pi * phase
-            o[offsets[1]], o[offsets[1] + 1] = np.sin(angle), np.sin(angle + np.pi / 2)
-        for i in range(n):
-            if offsets[2] >= 0:
-                o[offsets[2] + i] = s[qpos_ids[i]] + q_noise[k, i] - default_pose[i]
-            if offsets[3] >= 0:
-                o[offsets[3] + i] = (s[qvel_ids[i]] + qd_noise[k, i]) * vel_scale
-            if offsets[4] >= 0:
-                o[offsets[4] + i] = observed_actions[k, i]
-        if offsets[5] >= 0:
-            for j in range(3):
-                o[offsets[5] + j] = command[k, j]
+        _observe(
+            obs[k],
+            offsets,
+            gravity,
+            phase,
+            s,
+            qpos_ids,
+            qvel_ids,
+            q_noise[k],
+            qd_noise[k],
+            default_pose,
+            vel_scale,
+            observed_actions[k],
+            command[k],
+        )
     return reward, terms, fell, forward
+
+
+@numba.njit(cache=True)
+def _base_motion(s, base):
+    """One robot's base motion from its state `s`: linear velocity [3] in the base frame,
+    angular velocity and projected gravity (3 each)."""
+    rotation = _rotation(s, base[0])
+    v = np.empty(3)
+    for j in range(3):  # world -> base frame: v_base = R^T v_world
+        v[j] = (
+            s[base[1]] * rotation[0, j]
+            + s[base[1] + 1] * rotation[1, j]
+            + s[base[1] + 2] * rotation[2, j]
+        )
+    angular = (s[base[1] + 3], s[base[1] + 4], s[base[1] + 5])
+    return v, angular, (-rotation[2, 0], -rotation[2, 1], -rotation[2, 2])
+
+
+@numba.njit(cache=True)
+def _term_values(
+    values,
+    s,
+    sensors,
+    actions,
+    last_actions,
+    v,
+    angular,
+    gravity,
+    phase,
+    command,
+    qpos_ids,
+    torque_sensors,
+    foot_sensors,
+    penalized_sensors,
+    gait_pose,
+    amplitude,
+    joint_phase,
+    foot_phase,
+    soft_lower,
+    soft_upper,
+    kernels,
+):
+    """One robot's unweighted reward terms, in `TERMS` order, into `values` [len(TERMS)]:
+    from its state `s`, sensors, this and the last action [n], base velocity `v` [3] (base
+    frame), angular velocity and projected gravity (3 each), gait phase and command [3]."""
+    n, num_feet = len(qpos_ids), len(foot_sensors)
+    wx, wy, wz = angular
+    gx, gy, _ = gravity
+    tracking, pose_kernel, duty = kernels
+    torques = 0.0
+    action_rate = 0.0
+    limits = 0.0
+    pose_error = 0.0
+    for i in range(n):
+        q = s[qpos_ids[i]]
+        torque = sensors[torque_sensors[i]]
+        change = actions[i] - last_actions[i]
+        torques += torque * torque
+        action_rate += change * change
+        limits += max(soft_lower[i] - q, 0.0) + max(q - soft_upper[i], 0.0)
+        reference = gait_pose[i] + amplitude[i] * np.sin(2 * np.pi * (phase + joint_phase[i]))
+        pose_error += (q - reference) ** 2
+    on_pattern = 0
+    for f in range(num_feet):
+        touching = sensors[foot_sensors[f]] > 0
+        stance = np.mod(phase + foot_phase[f], 1.0) < duty
+        on_pattern += touching == stance
+    body_contacts = 0
+    for c in range(len(penalized_sensors)):
+        body_contacts += sensors[penalized_sensors[c]] > 0
+
+    ex, ey, eyaw = command[0] - v[0], command[1] - v[1], command[2] - wz
+    values[0] = np.exp((ex * ex + ey * ey) * tracking)
+    values[1] = np.exp(eyaw * eyaw * tracking)
+    values[2] = v[2] ** 2
+    values[3] = wx * wx + wy * wy
+    values[4] = gx * gx + gy * gy
+    values[5] = torques
+    values[6] = action_rate
+    values[7] = limits
+    values[8] = float(body_contacts)
+    values[9] = np.exp(pose_error * pose_kernel)
+    values[10] = on_pattern * (1.0 / num_feet) if num_feet else 0.0
+
+
+@numba.njit(cache=True)
+def _observe(
+    o,
+    offsets,
+    gravity,
+    phase,
+    s,
+    qpos_ids,
+    qvel_ids,
+    q_noise,
+    qd_noise,
+    default_pose,
+    vel_scale,
+    observed_actions,
+    command,
+):
+    """Writes one robot's observation `o` [D] in place: each group at its offset in
+    `offsets` (gravity, clock, joint positions, velocities, last actions, command; -1 where
+    the layout has none)."""
+    n = len(qpos_ids)
+    if offsets[0] >= 0:
+        o[offsets[0]], o[offsets[0] + 1], o[offsets[0] + 2] = gravity
+    if offsets[1] >= 0:
+        angle = 2 * np.pi * phase
+        o[offsets[1]], o[offsets[1] + 1] = np.sin(angle), np.sin(angle + np.pi / 2)
+    for i in range(n):
+        if offsets[2] >= 0:
+            o[offsets[2] + i] = s[qpos_ids[i]] + q_noise[i] - default_pose[i]
+        if offsets[3] >= 0:
+            o[offsets[3] + i] = (s[qvel_ids[i]] + qd_noise[i]) * vel_scale
+        if offsets[4] >= 0:
+            o[offsets[4] + i] = observed_actions[i]
+    if offsets[5] >= 0:
+        for j in range(3):
+            o[offsets[5] + j] = command[j]

@@ -139,12 +139,7 @@ class LocomotionEnv(SharedEnvHooks, SavedState, BreakableMotors, gym.vector.Vect
             raise ConfigError(f"render_mode must be None or 'rgb_array', got '{render_mode}'")
         self.config, self.num_envs, self.name = config, num_envs, name
         self.render_mode = render_mode
-        modes = (gym.vector.AutoresetMode.SAME_STEP, gym.vector.AutoresetMode.NEXT_STEP)
-        mode = gym.vector.AutoresetMode(autoreset_mode)
-        if mode not in modes:
-            raise ConfigError(f"autoreset_mode must be SAME_STEP or NEXT_STEP, got {mode}")
-        self.metadata = {**self.metadata, "autoreset_mode": mode}
-        self._next_step = mode == gym.vector.AutoresetMode.NEXT_STEP
+        self._set_autoreset_mode(autoreset_mode)
         self.robot = Robot.resolve(
             config.robot,
             branches=config.branches,
@@ -170,6 +165,37 @@ class LocomotionEnv(SharedEnvHooks, SavedState, BreakableMotors, gym.vector.Vect
         # holding arms (fine-tuning with them re-initialized) keeps the grasp from its first
         # step; observations stay relative to the standing pose, as the walking env's are.
         self.action_offset = self.start_pose
+        self._make_parts(num_envs)
+        self._make_task()
+        self.curriculum = (
+            Curriculum(self.terrain, num_envs, self.rng, config.terrain.init_level_max)
+            if self.terrain is not None and config.curriculum
+            else None
+        )
+        self._make_spaces()
+        self.episode = EpisodeState.zeros(num_envs, self.robot.num_motors, self.layout.global_dim)
+        for malfunction in config.malfunctions:
+            self._break(malfunction)
+        self._no_levels = np.zeros(num_envs)  # terrain level in the state without a curriculum
+        self._flat_ground = np.zeros(num_envs)
+        self._no_noise = np.zeros((num_envs, self.robot.num_motors))
+        self._compiled = compiled_task.CompiledTask(self) if compiled_task.supports(self) else None
+        self._camera = RobotCamera(self.model)
+
+    # -- set-up ------------------------------------------------------------------------------
+
+    def _set_autoreset_mode(self, autoreset_mode: gym.vector.AutoresetMode | str) -> None:
+        """Same-step (the default) or next-step autoreset, as Gymnasium names them."""
+        modes = (gym.vector.AutoresetMode.SAME_STEP, gym.vector.AutoresetMode.NEXT_STEP)
+        mode = gym.vector.AutoresetMode(autoreset_mode)
+        if mode not in modes:
+            raise ConfigError(f"autoreset_mode must be SAME_STEP or NEXT_STEP, got {mode}")
+        self.metadata = {**self.metadata, "autoreset_mode": mode}
+        self._next_step = mode == gym.vector.AutoresetMode.NEXT_STEP
+
+    def _make_parts(self, num_envs: int) -> None:
+        """The batched physics and the parts that hold state of their own."""
+        config = self.config
         self.sim = BatchedSim(
             self.model,
             num_envs,
@@ -186,6 +212,10 @@ class LocomotionEnv(SharedEnvHooks, SavedState, BreakableMotors, gym.vector.Vect
             if config.held_object is not None
             else None
         )
+
+    def _make_task(self) -> None:
+        """The observation layout, the privileged state, the reference gait and the rewards."""
+        config = self.config
         self.layout = ObservationLayout(
             self.robot.motors,
             self.robot.branches,
@@ -212,22 +242,6 @@ class LocomotionEnv(SharedEnvHooks, SavedState, BreakableMotors, gym.vector.Vect
         except ValueError as err:
             raise ConfigError(f"rewards.scales: {err}") from None
         self.reward_names = self.rewards.names
-        self.curriculum = (
-            Curriculum(self.terrain, num_envs, self.rng, config.terrain.init_level_max)
-            if self.terrain is not None and config.curriculum
-            else None
-        )
-        self._make_spaces()
-        self.episode = EpisodeState.zeros(num_envs, self.robot.num_motors, self.layout.global_dim)
-        for malfunction in config.malfunctions:
-            self._break(malfunction)
-        self._no_levels = np.zeros(num_envs)  # terrain level in the state without a curriculum
-        self._flat_ground = np.zeros(num_envs)
-        self._no_noise = np.zeros((num_envs, self.robot.num_motors))
-        self._compiled = compiled_task.CompiledTask(self) if compiled_task.supports(self) else None
-        self._camera = RobotCamera(self.model)
-
-    # -- set-up ------------------------------------------------------------------------------
 
     def _setup_model_views(self) -> None:
         robot, model = self.robot, self.model

@@ -106,36 +106,7 @@ class Trainer:
         self.iterations = -(-r.total_steps // self.batch_steps)
         self.bfloat16 = use_bfloat16(r.precision, self.device)
         compiled = r.compile and self.iterations >= COMPILE_MIN_ITERATIONS
-        self.ppo = PPO(
-            self.actor_critic,
-            config.ppo,
-            self.algorithm.extra_loss(config.demos),
-            self._agent_motors() if self.algorithm.uses_per_agent_ratio(config.ppo.ratio) else None,
-            self.bfloat16,
-            compiled,
-            after_step=self._keep_frozen,
-            sync=self.group if self.group.parallel else None,
-        )
-        self.generator = torch.Generator().manual_seed(self.seed)
-        self.storage = RolloutStorage(
-            steps,
-            r.num_envs,
-            self.env.layout.global_dim,
-            self.env.state_dim,
-            self.env.robot.num_motors,
-            self.device,
-        )
-        self.collector = RolloutCollector(
-            self.env,
-            self.actor_critic,
-            self.storage,
-            config.ppo,
-            self.device,
-            self.bfloat16,
-            compiled,
-            r.rollout_threads,
-            self.algorithm.connection_meter(self.actor_critic.actor, config.demos),
-        )
+        self._make_learner(compiled)
         self.iteration = 0
         self.metrics = CsvLogger(self.files.metrics_path)
         self.wandb_id: str | None = None
@@ -153,6 +124,41 @@ class Trainer:
         self.loggers: list[SafeLogger] = self._open_loggers() if self.group.is_main else []
         if not resume:
             self.save()  # iteration 0: a run stopped before its first save still resumes
+
+    def _make_learner(self, compiled: bool) -> None:
+        """PPO (with the algorithm's extra term), the rollout storage and the collector."""
+        config, r = self.config, self.config.runner
+        per_agent = self.algorithm.uses_per_agent_ratio(config.ppo.ratio)
+        self.ppo = PPO(
+            self.actor_critic,
+            config.ppo,
+            self.algorithm.extra_loss(config.demos),
+            self._agent_motors() if per_agent else None,
+            self.bfloat16,
+            compiled,
+            after_step=self._keep_frozen,
+            sync=self.group if self.group.parallel else None,
+        )
+        self.generator = torch.Generator().manual_seed(self.seed)
+        self.storage = RolloutStorage(
+            config.ppo.steps_per_env,
+            r.num_envs,
+            self.env.layout.global_dim,
+            self.env.state_dim,
+            self.env.robot.num_motors,
+            self.device,
+        )
+        self.collector = RolloutCollector(
+            self.env,
+            self.actor_critic,
+            self.storage,
+            config.ppo,
+            self.device,
+            self.bfloat16,
+            compiled,
+            r.rollout_threads,
+            self.algorithm.connection_meter(self.actor_critic.actor, config.demos),
+        )
 
     # -- the loop ------------------------------------------------------------------------------
 
