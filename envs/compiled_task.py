@@ -162,6 +162,7 @@ def _evaluate(step, constants):
     fell = np.empty(num_robots, dtype=np.bool_)
     forward = np.empty(num_robots)
     values = np.empty(len(TERMS))
+    joints = (qpos_ids, torque_sensors, gait_pose, amplitude, joint_phase, soft_lower, soft_upper)
     for k in range(num_robots):
         s, sensors = state[k], sensordata[k]
         v, angular, gravity = _base_motion(s, base)
@@ -178,16 +179,9 @@ def _evaluate(step, constants):
             gravity,
             phase,
             command[k],
-            qpos_ids,
-            torque_sensors,
-            foot_sensors,
+            joints,
+            (foot_sensors, foot_phase),
             penalized_sensors,
-            gait_pose,
-            amplitude,
-            joint_phase,
-            foot_phase,
-            soft_lower,
-            soft_upper,
             (tracking, pose_kernel, duty),
         )
         total = 0.0
@@ -248,21 +242,17 @@ def _term_values(
     gravity,
     phase,
     command,
-    qpos_ids,
-    torque_sensors,
-    foot_sensors,
+    joints,
+    feet,
     penalized_sensors,
-    gait_pose,
-    amplitude,
-    joint_phase,
-    foot_phase,
-    soft_lower,
-    soft_upper,
     kernels,
 ):
     """One robot's unweighted reward terms, in `TERMS` order, into `values` [len(TERMS)]:
     from its state `s`, sensors, this and the last action [n], base velocity `v` [3] (base
-    frame), angular velocity and projected gravity (3 each), gait phase and command [3]."""
+    frame), angular velocity and projected gravity (3 each), gait phase and command [3];
+    `joints` and `feet` are the env's per-joint and per-foot constants."""
+    qpos_ids, torque_sensors, gait_pose, amplitude, joint_phase, soft_lower, soft_upper = joints
+    foot_sensors, foot_phase = feet
     n, num_feet = len(qpos_ids), len(foot_sensors)
     wx, wy, wz = angular
     gx, gy, _ = gravity
