@@ -7,26 +7,26 @@ import json
 
 from mademos.algos.names import NAMES
 from mademos.benchmarking import DEFAULT_ENVS, DEFAULT_SIZES
-from mademos.commands.arguments import (
-    DefaultsShown,
-    add_set_argument,
-    positive_int,
-)
+from mademos.commands import arguments
 
 
 def add(commands: argparse._SubParsersAction) -> None:
     bench = commands.add_parser(
-        "bench", formatter_class=DefaultsShown, help="measure raw physics vs env step throughput"
+        "bench",
+        formatter_class=arguments.DefaultsShown,
+        help="measure raw physics vs env step throughput",
     )
     bench.add_argument("--envs", nargs="+", default=list(DEFAULT_ENVS), help="registered env names")
     bench.add_argument(
         "--num-envs",
         nargs="+",
-        type=positive_int,
+        type=arguments.positive_int,
         help=f"batch sizes (default: {' '.join(map(str, DEFAULT_SIZES))}; with --train the "
         "training default)",
     )
-    bench.add_argument("--threads", type=positive_int, default=2, help="physics worker threads")
+    bench.add_argument(
+        "--threads", type=arguments.positive_int, default=2, help="physics worker threads"
+    )
     bench.add_argument("--seconds", type=float, default=3.0, help="measuring time per figure")
     bench.add_argument(
         "--json", action="store_true", help="print JSON, one object per env and size"
@@ -43,9 +43,12 @@ def add(commands: argparse._SubParsersAction) -> None:
         "against env-only stepping, in alternation",
     )
     bench.add_argument(
-        "--rounds", type=positive_int, default=5, help="with --train: alternations measured"
+        "--rounds",
+        type=arguments.positive_int,
+        default=5,
+        help="with --train: alternations measured",
     )
-    add_set_argument(bench)
+    arguments.add_set_argument(bench)
     bench.set_defaults(run=run)
 
 

@@ -5,14 +5,14 @@ from __future__ import annotations
 import argparse
 import json
 
-from mademos.commands.arguments import (
-    DefaultsShown,
-)
+from mademos.commands import arguments
 
 
 def add(commands: argparse._SubParsersAction) -> None:
     branches = commands.add_parser(
-        "branches", formatter_class=DefaultsShown, help="show a robot's kinematic tree and branches"
+        "branches",
+        formatter_class=arguments.DefaultsShown,
+        help="show a robot's kinematic tree and branches",
     )
     branches.add_argument(
         "robot", help="a bundled robot (quadruped, humanoid, quadruped_arm) or a URDF path"

@@ -6,43 +6,49 @@ import argparse
 from pathlib import Path
 
 from mademos.algos.names import NAMES
-from mademos.commands.arguments import (
-    DefaultsShown,
-    add_set_argument,
-    name_list,
-    number_list,
-    positive_int,
-)
+from mademos.commands import arguments
 from mademos.defaults import EVAL_ROBOTS
 
 
 def add(commands: argparse._SubParsersAction) -> None:
     comparison = commands.add_parser(
         "compare",
-        formatter_class=DefaultsShown,
+        formatter_class=arguments.DefaultsShown,
         help="train algorithms x seeds on one env (reusing runs); curves and a table",
     )
     comparison.add_argument("--env", required=True, help="a registered env")
     comparison.add_argument(
         "--algos",
-        type=name_list(NAMES),
+        type=arguments.name_list(NAMES),
         default=list(NAMES),
         metavar="A,B,...",
         help="algorithms compared",
     )
     comparison.add_argument(
-        "--seeds", type=number_list(int), default=[0, 1, 2], metavar="0,1,2", help="seeds of each"
+        "--seeds",
+        type=arguments.number_list(int),
+        default=[0, 1, 2],
+        metavar="0,1,2",
+        help="seeds of each",
     )
-    comparison.add_argument("--steps", type=positive_int, help="env steps per run")
-    comparison.add_argument("--num-envs", type=positive_int, help="robots per training run")
+    comparison.add_argument("--steps", type=arguments.positive_int, help="env steps per run")
     comparison.add_argument(
-        "--eval-envs", type=positive_int, default=EVAL_ROBOTS, help="robots per evaluation"
+        "--num-envs", type=arguments.positive_int, help="robots per training run"
     )
     comparison.add_argument(
-        "--episodes", type=positive_int, default=1, help="evaluation episodes of all robots"
+        "--eval-envs",
+        type=arguments.positive_int,
+        default=EVAL_ROBOTS,
+        help="robots per evaluation",
+    )
+    comparison.add_argument(
+        "--episodes",
+        type=arguments.positive_int,
+        default=1,
+        help="evaluation episodes of all robots",
     )
     comparison.add_argument("--out", required=True, help="the runs' directory (reused)")
-    add_set_argument(comparison)
+    arguments.add_set_argument(comparison)
     comparison.set_defaults(run=run)
 
 

@@ -4,21 +4,17 @@ from __future__ import annotations
 
 import argparse
 
-from mademos.commands.arguments import (
-    DefaultsShown,
-    add_run_arguments,
-    run_flags,
-)
+from mademos.commands import arguments
 from mademos.config import to_dict
 
 
 def add(commands: argparse._SubParsersAction) -> None:
     config = commands.add_parser(
         "config",
-        formatter_class=DefaultsShown,
+        formatter_class=arguments.DefaultsShown,
         help="print the resolved training config as YAML (for --config)",
     )
-    add_run_arguments(config)
+    arguments.add_run_arguments(config)
     config.set_defaults(run=run)
 
 
@@ -31,7 +27,7 @@ def run(args: argparse.Namespace) -> None:
     from mademos.config import parse_assignment
 
     assignments = dict(parse_assignment(text) for text in args.set)
-    config = new_config(args, run_flags(args), assignments)
+    config = new_config(args, arguments.run_flags(args), assignments)
     data = to_dict(config)
     data.pop("record")  # written by the run that starts from it
     print(yaml.safe_dump(data, sort_keys=False), end="")

@@ -6,17 +6,14 @@ import argparse
 import json
 from pathlib import Path
 
-from mademos.commands.arguments import (
-    DefaultsShown,
-    positive_int,
-)
+from mademos.commands import arguments
 from mademos.defaults import EVAL_ROBOTS, EVAL_SEED
 
 
 def add(commands: argparse._SubParsersAction) -> None:
     decoupling = commands.add_parser(
         "decouple",
-        formatter_class=DefaultsShown,
+        formatter_class=arguments.DefaultsShown,
         help="cut a demos run's weak connections; find its independent subsets",
     )
     decoupling.add_argument("run_dir")
@@ -57,17 +54,17 @@ def add(commands: argparse._SubParsersAction) -> None:
         help="keep only these connections between branches and cut every other ('' cuts all)",
     )
     decoupling.add_argument(
-        "--num-envs", type=positive_int, default=EVAL_ROBOTS, help="robots measured"
+        "--num-envs", type=arguments.positive_int, default=EVAL_ROBOTS, help="robots measured"
     )
     decoupling.add_argument(
-        "--steps", type=positive_int, help="control steps measured (default: one episode)"
+        "--steps", type=arguments.positive_int, help="control steps measured (default: one episode)"
     )
     decoupling.add_argument(
         "--seed", type=int, default=EVAL_SEED, help="seed of the measured rollouts"
     )
     decoupling.add_argument(
         "--episodes",
-        type=positive_int,
+        type=arguments.positive_int,
         default=1,
         help="with --criterion ablation: episodes of all robots per evaluation",
     )

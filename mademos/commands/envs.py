@@ -5,14 +5,14 @@ from __future__ import annotations
 import argparse
 import json
 
-from mademos.commands.arguments import (
-    DefaultsShown,
-)
+from mademos.commands import arguments
 
 
 def add(commands: argparse._SubParsersAction) -> None:
     listing = commands.add_parser(
-        "envs", formatter_class=DefaultsShown, help="list the registered envs and their agents"
+        "envs",
+        formatter_class=arguments.DefaultsShown,
+        help="list the registered envs and their agents",
     )
     listing.add_argument("--json", action="store_true", help="print JSON instead of a table")
     listing.set_defaults(run=run)

@@ -5,24 +5,23 @@ from __future__ import annotations
 import argparse
 import json
 
-from mademos.commands.arguments import (
-    DefaultsShown,
-    add_checkpoint_argument,
-    add_malfunction_arguments,
-    malfunction_overrides,
-    positive_int,
-)
+from mademos.commands import arguments
 from mademos.defaults import EVAL_ROBOTS, EVAL_SEED
 
 
 def add(commands: argparse._SubParsersAction) -> None:
     evaluation = commands.add_parser(
-        "eval", formatter_class=DefaultsShown, help="evaluate a run's policy for one episode"
+        "eval",
+        formatter_class=arguments.DefaultsShown,
+        help="evaluate a run's policy for one episode",
     )
     evaluation.add_argument("run_dir")
-    add_checkpoint_argument(evaluation)
+    arguments.add_checkpoint_argument(evaluation)
     evaluation.add_argument(
-        "--num-envs", type=positive_int, default=EVAL_ROBOTS, help="robots evaluated together"
+        "--num-envs",
+        type=arguments.positive_int,
+        default=EVAL_ROBOTS,
+        help="robots evaluated together",
     )
     evaluation.add_argument(
         "--seed", type=int, default=EVAL_SEED, help="episode k resets with SEED + k"
@@ -34,9 +33,9 @@ def add(commands: argparse._SubParsersAction) -> None:
         help="start every robot on this terrain row (default: the curriculum's starting rows)",
     )
     evaluation.add_argument(
-        "--episodes", type=positive_int, default=1, help="episodes of all robots"
+        "--episodes", type=arguments.positive_int, default=1, help="episodes of all robots"
     )
-    add_malfunction_arguments(evaluation)
+    arguments.add_malfunction_arguments(evaluation)
     evaluation.add_argument(
         "--by-term", action="store_true", help="also the return of each reward term"
     )
@@ -49,7 +48,7 @@ def run(args: argparse.Namespace) -> None:
     from mademos.run import evaluate, load_run
 
     run = load_run(args.run_dir, args.checkpoint)
-    broken = malfunction_overrides(args)
+    broken = arguments.malfunction_overrides(args)
     measured = evaluate(
         run,
         num_envs=args.num_envs,

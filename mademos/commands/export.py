@@ -4,20 +4,17 @@ from __future__ import annotations
 
 import argparse
 
-from mademos.commands.arguments import (
-    DefaultsShown,
-    add_checkpoint_argument,
-)
+from mademos.commands import arguments
 
 
 def add(commands: argparse._SubParsersAction) -> None:
     exporting = commands.add_parser(
         "export",
-        formatter_class=DefaultsShown,
+        formatter_class=arguments.DefaultsShown,
         help="a run's policy as TorchScript or ONNX (RUN/export/policy.pt and one per branch)",
     )
     exporting.add_argument("run_dir")
-    add_checkpoint_argument(exporting)
+    arguments.add_checkpoint_argument(exporting)
     exporting.add_argument(
         "--format",
         choices=["torchscript", "onnx"],

@@ -5,16 +5,14 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from mademos.commands.arguments import (
-    DefaultsShown,
-)
+from mademos.commands import arguments
 from mademos.errors import MademosError
 
 
 def add(commands: argparse._SubParsersAction) -> None:
     plot = commands.add_parser(
         "plot",
-        formatter_class=DefaultsShown,
+        formatter_class=arguments.DefaultsShown,
         help="learning curves of several runs on the same axes",
     )
     plot.add_argument("runs", nargs="+", help="run directories")

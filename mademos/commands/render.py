@@ -4,38 +4,37 @@ from __future__ import annotations
 
 import argparse
 
-from mademos.commands.arguments import (
-    DefaultsShown,
-    add_checkpoint_argument,
-    add_malfunction_arguments,
-    malfunction_overrides,
-    positive_int,
-)
+from mademos.commands import arguments
 from mademos.defaults import EVAL_SEED
 
 
 def add(commands: argparse._SubParsersAction) -> None:
     rendering = commands.add_parser(
         "render",
-        formatter_class=DefaultsShown,
+        formatter_class=arguments.DefaultsShown,
         help="a video of a run's policy, one camera per robot (GIF, or mp4 with imageio[ffmpeg])",
     )
     rendering.add_argument("run_dir")
     rendering.add_argument("--out", required=True, help="FILE.gif or FILE.mp4")
-    add_checkpoint_argument(rendering)
+    arguments.add_checkpoint_argument(rendering)
     rendering.add_argument("--seconds", type=float, default=10.0, help="length of the video")
-    rendering.add_argument("--fps", type=positive_int, default=25, help="frames per second")
+    rendering.add_argument(
+        "--fps", type=arguments.positive_int, default=25, help="frames per second"
+    )
     rendering.add_argument("--seed", type=int, default=EVAL_SEED, help="the first episode's seed")
     rendering.add_argument(
         "--task", help="carry a task's object (humanoid_move_box, ...), as `transfer` does"
     )
     rendering.add_argument(
-        "--robots", type=positive_int, default=1, help="robots shown, each its own camera, tiled"
+        "--robots",
+        type=arguments.positive_int,
+        default=1,
+        help="robots shown, each its own camera, tiled",
     )
     rendering.add_argument(
         "--no-overlay", action="store_true", help="leave out the velocity and command text"
     )
-    add_malfunction_arguments(rendering)
+    arguments.add_malfunction_arguments(rendering)
     rendering.set_defaults(run=run)
 
 
@@ -53,6 +52,6 @@ def run(args: argparse.Namespace) -> None:
         args.task,
         args.robots,
         not args.no_overlay,
-        **malfunction_overrides(args),
+        **arguments.malfunction_overrides(args),
     )
     print(f"{args.out}: {frames} frames")

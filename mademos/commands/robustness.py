@@ -6,30 +6,28 @@ import argparse
 import re
 from pathlib import Path
 
-from mademos.commands.arguments import (
-    DefaultsShown,
-    add_malfunction_arguments,
-    broken_motors,
-    positive_int,
-)
+from mademos.commands import arguments
 from mademos.defaults import EVAL_ROBOTS, EVAL_SEED
 
 
 def add(commands: argparse._SubParsersAction) -> None:
     robustness = commands.add_parser(
         "robustness",
-        formatter_class=DefaultsShown,
+        formatter_class=arguments.DefaultsShown,
         help="sweep a broken motor's level over runs of one env (CSV and plot)",
     )
     robustness.add_argument("runs", nargs="+", help="run directories of one env")
-    add_malfunction_arguments(robustness, sweep=True)
+    arguments.add_malfunction_arguments(robustness, sweep=True)
     # Python < 3.13 takes `--levels -0.4,0,0.4` for an option, as the list is no plain number
     robustness._negative_number_matcher = re.compile(r"^-\.?\d")
     robustness.add_argument(
-        "--num-envs", type=positive_int, default=EVAL_ROBOTS, help="robots per evaluation"
+        "--num-envs", type=arguments.positive_int, default=EVAL_ROBOTS, help="robots per evaluation"
     )
     robustness.add_argument(
-        "--episodes", type=positive_int, default=1, help="episodes of all robots per level"
+        "--episodes",
+        type=arguments.positive_int,
+        default=1,
+        help="episodes of all robots per level",
     )
     robustness.add_argument(
         "--seed", type=int, default=EVAL_SEED, help="episode k resets with SEED + k"
@@ -44,7 +42,7 @@ def run(args: argparse.Namespace) -> None:
 
     rows = sweep(
         args.runs,
-        broken_motors(args),
+        arguments.broken_motors(args),
         args.levels,
         args.out,
         num_envs=args.num_envs,

@@ -7,21 +7,16 @@ import sys
 import time
 from pathlib import Path
 
-from mademos.commands.arguments import (
-    DefaultsShown,
-    add_run_arguments,
-    name_list,
-    run_flags,
-)
+from mademos.commands import arguments
 from mademos.config import set_dotted, to_dict
 from mademos.errors import MademosError
 
 
 def add(commands: argparse._SubParsersAction) -> None:
     train = commands.add_parser(
-        "train", formatter_class=DefaultsShown, help="train demos, ppo or mappo on an env"
+        "train", formatter_class=arguments.DefaultsShown, help="train demos, ppo or mappo on an env"
     )
-    add_run_arguments(train)
+    arguments.add_run_arguments(train)
     train.add_argument(
         "--run-dir", help="where to write the run (default: runs/ENV-ALGO-sSEED-TIME)"
     )
@@ -33,7 +28,9 @@ def add(commands: argparse._SubParsersAction) -> None:
     )
     train.add_argument(
         "--logger",
-        type=lambda text: ",".join(name_list(["none", "csv", "wandb", "tensorboard"])(text)),
+        type=lambda text: ",".join(
+            arguments.name_list(["none", "csv", "wandb", "tensorboard"])(text)
+        ),
         metavar="NAME[,NAME...]",
         help="where metrics go besides metrics.csv: none, or wandb and/or tensorboard "
         "(default: none; wandb is offline without an account)",
@@ -51,13 +48,13 @@ def add(commands: argparse._SubParsersAction) -> None:
     )
     train.add_argument(
         "--freeze",
-        type=name_list(None),
+        type=arguments.name_list(None),
         metavar="BRANCH[,BRANCH...]",
         help="branches of the --init-from policy that do not change",
     )
     train.add_argument(
         "--reinit",
-        type=name_list(None),
+        type=arguments.name_list(None),
         metavar="BRANCH[,BRANCH...]",
         help="branches of the --init-from policy that start afresh",
     )
@@ -79,7 +76,7 @@ def run(args: argparse.Namespace) -> None:
     from mademos.training.trainer import Trainer, pick_device
 
     assignments = dict(parse_assignment(text) for text in args.set)
-    flags = run_flags(args)
+    flags = arguments.run_flags(args)
     if args.resume:
         run_dir = Path(args.resume)
         config, resume = _resumed_config(run_dir, args, flags, assignments)

@@ -5,18 +5,14 @@ from __future__ import annotations
 import argparse
 import json
 
-from mademos.commands.arguments import (
-    DefaultsShown,
-    add_checkpoint_argument,
-    positive_int,
-)
+from mademos.commands import arguments
 from mademos.defaults import EVAL_ROBOTS, EVAL_SEED
 
 
 def add(commands: argparse._SubParsersAction) -> None:
     transferring = commands.add_parser(
         "transfer",
-        formatter_class=DefaultsShown,
+        formatter_class=arguments.DefaultsShown,
         help="a run's branches walk while a task's controller holds an object (move box, ...)",
     )
     transferring.add_argument("run_dir")
@@ -25,12 +21,15 @@ def add(commands: argparse._SubParsersAction) -> None:
         required=True,
         help="a task env: humanoid_move_box, humanoid_move_stick, humanoid_hold_cup (or _flat)",
     )
-    add_checkpoint_argument(transferring)
+    arguments.add_checkpoint_argument(transferring)
     transferring.add_argument(
-        "--num-envs", type=positive_int, default=EVAL_ROBOTS, help="robots evaluated together"
+        "--num-envs",
+        type=arguments.positive_int,
+        default=EVAL_ROBOTS,
+        help="robots evaluated together",
     )
     transferring.add_argument(
-        "--episodes", type=positive_int, default=1, help="episodes of all robots"
+        "--episodes", type=arguments.positive_int, default=1, help="episodes of all robots"
     )
     transferring.add_argument(
         "--seed", type=int, default=EVAL_SEED, help="episode k resets with SEED + k"
