@@ -171,6 +171,12 @@ def test_cli_trains_evaluates_and_resumes_a_urdf_given_with_urdf(write_urdf, tmp
     assert saved["env_name"] == "terrain" and saved["env"]["robot"] == str(urdf.resolve())
     assert main(["train", "--resume", str(run), "--steps", "192"]) == 0
     assert [r["iteration"] for r in rows(run)] == ["1", "2"]
+    capsys.readouterr()
+    assert main(["train", "--resume", str(run)]) == 0  # finished: said so, nothing trained
+    assert f"{run} is finished (192 steps); --resume {run} --steps N" in capsys.readouterr().err
+    assert [r["iteration"] for r in rows(run)] == ["1", "2"]
+    assert main(["eval", str(run), "--checkpoint", "7", "--num-envs", "2"]) == 2
+    assert "no such checkpoint; the run has 0, 1, 2, last" in capsys.readouterr().err
     assert main(["eval", str(run), "--num-envs", "2", "--json"]) == 0
     assert '"iteration": 2' in capsys.readouterr().out
 

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from mademos.algos.names import DEFAULT_ALGO, NAMES, SUMMARIES
-from mademos.defaults import DEFAULT_ENV
+from mademos.defaults import DEFAULT_ENV, TRAIN_ROBOTS, TRAIN_STEPS
 from mademos.errors import MademosError
 
 
@@ -18,7 +18,7 @@ class DefaultsShown(argparse.HelpFormatter):
     def _get_help_string(self, action: argparse.Action) -> str:
         text = action.help or ""
         default = action.default
-        if default in (None, False, [], argparse.SUPPRESS) or "default" in text:
+        if default in (None, False, [], "", argparse.SUPPRESS) or "default" in text:
             return text
         shown = ",".join(map(str, default)) if isinstance(default, list) else default
         return f"{text} (default: {shown})"
@@ -86,8 +86,17 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
         help="train this robot instead of the env's own (its gait, feet and contact links are "
         "dropped: they name the other robot's joints)",
     )
-    parser.add_argument("--num-envs", type=positive_int, help="robots simulated together")
-    parser.add_argument("--steps", type=positive_int, help="total environment steps")
+    parser.add_argument(
+        "--num-envs",
+        type=positive_int,
+        help=f"robots simulated together (default: the config's, {TRAIN_ROBOTS})",
+    )
+    parser.add_argument(
+        "--steps",
+        type=positive_int,
+        help="total environment steps, rounded up to whole iterations (default: the "
+        f"config's, {TRAIN_STEPS:,})",
+    )
     parser.add_argument(
         "--seed", type=int, help="seeds the env, torch and minibatch order (default: 0)"
     )

@@ -16,7 +16,13 @@ def add(commands: argparse._SubParsersAction) -> None:
         formatter_class=arguments.DefaultsShown,
         help="measure raw physics vs env step throughput",
     )
-    bench.add_argument("--envs", nargs="+", default=list(DEFAULT_ENVS), help="registered env names")
+    bench.add_argument(
+        "--envs",
+        type=arguments.name_list(None),
+        default=list(DEFAULT_ENVS),
+        metavar="ENV[,ENV...]",
+        help="registered env names",
+    )
     bench.add_argument(
         "--num-envs",
         nargs="+",

@@ -31,9 +31,13 @@ def add(commands: argparse._SubParsersAction) -> None:
         metavar="0,1,2",
         help="seeds of each",
     )
-    comparison.add_argument("--steps", type=arguments.positive_int, help="env steps per run")
     comparison.add_argument(
-        "--num-envs", type=arguments.positive_int, help="robots per training run"
+        "--steps", type=arguments.positive_int, help="env steps per run (default: the config's)"
+    )
+    comparison.add_argument(
+        "--num-envs",
+        type=arguments.positive_int,
+        help="robots per training run (default: the config's)",
     )
     comparison.add_argument(
         "--eval-envs",

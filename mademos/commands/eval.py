@@ -13,9 +13,9 @@ def add(commands: argparse._SubParsersAction) -> None:
     evaluation = commands.add_parser(
         "eval",
         formatter_class=arguments.DefaultsShown,
-        help="evaluate a run's policy for one episode",
+        help="evaluate a run's deterministic policy (velocity, upright, return)",
     )
-    evaluation.add_argument("run_dir")
+    evaluation.add_argument("run_dir", help="a run directory (what mademos train wrote)")
     arguments.add_checkpoint_argument(evaluation)
     evaluation.add_argument(
         "--num-envs",
@@ -44,7 +44,7 @@ def add(commands: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> None:
-    """Evaluates a run's deterministic policy for one episode."""
+    """Evaluates a run's deterministic policy for --episodes episodes of all robots."""
     from mademos.run import evaluate, load_run
 
     run = load_run(args.run_dir, args.checkpoint)

@@ -13,7 +13,7 @@ def add(commands: argparse._SubParsersAction) -> None:
         formatter_class=arguments.DefaultsShown,
         help="a run's policy as TorchScript or ONNX (RUN/export/policy.pt and one per branch)",
     )
-    exporting.add_argument("run_dir")
+    exporting.add_argument("run_dir", help="a run directory (what mademos train wrote)")
     arguments.add_checkpoint_argument(exporting)
     exporting.add_argument(
         "--format",

@@ -111,6 +111,15 @@ def _train(args: argparse.Namespace, trainer, run_dir: Path, quiet: bool) -> Non
         finally:
             trainer.close()
         return
+    if trainer.iteration >= trainer.iterations:
+        trainer.close()
+        print(
+            f"mademos: {run_dir} is finished ({trainer.env_steps:,} steps); "
+            f"--resume {run_dir} --steps N trains it on to N steps",
+            file=sys.stderr,
+        )
+        print(run_dir)
+        return
     if args.urdf is not None and not args.resume:
         print(
             f"mademos: {args.urdf} has no reference gait: its style reward is gait_pose, holding "

@@ -15,7 +15,7 @@ def add(commands: argparse._SubParsersAction) -> None:
         formatter_class=arguments.DefaultsShown,
         help="a run's branches walk while a task's controller holds an object (move box, ...)",
     )
-    transferring.add_argument("run_dir")
+    transferring.add_argument("run_dir", help="a run directory (what mademos train wrote)")
     transferring.add_argument(
         "--task",
         required=True,

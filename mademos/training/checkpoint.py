@@ -50,7 +50,12 @@ def save_atomic(payload: dict[str, Any], path: Path) -> None:
 def load(path: Path) -> dict[str, Any]:
     """Reads a checkpoint; a missing or unreadable file is a MademosError naming it."""
     if not path.is_file():
-        raise MademosError(f"{path}: no such checkpoint")
+        saved = sorted(path.parent.glob("*.pt")) if path.parent.is_dir() else []
+        names = [  # as --checkpoint takes them: iteration numbers, last, decoupled
+            str(int(p.stem[5:])) if p.stem.startswith("iter_") else p.stem for p in saved
+        ]
+        there = f"; the run has {', '.join(names)}" if names else ""
+        raise MademosError(f"{path}: no such checkpoint{there}")
     try:
         payload = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as err:

@@ -23,7 +23,7 @@ from mademos.algos.names import DEFAULT_ALGO
 from mademos.algos.ppo import PPOConfig
 from mademos.algos.registry import ALGORITHMS, algorithm
 from mademos.config import build, load_yaml, merge, set_dotted
-from mademos.defaults import DEFAULT_ENV
+from mademos.defaults import DEFAULT_ENV, TRAIN_ROBOTS, TRAIN_STEPS
 from mademos.envs.config import EnvConfig
 from mademos.envs.registry import env_config
 from mademos.errors import ConfigError
@@ -63,8 +63,8 @@ class RunnerConfig:
         progress: show a progress bar.
     """
 
-    num_envs: int = 512
-    total_steps: int = 20_000_000
+    num_envs: int = TRAIN_ROBOTS
+    total_steps: int = TRAIN_STEPS
     seed: int = 0
     save_interval: int = 50
     keep_checkpoints: int = 3
