@@ -25,9 +25,9 @@ def add(commands: argparse._SubParsersAction) -> None:
     )
     bench.add_argument(
         "--num-envs",
-        nargs="+",
-        type=arguments.positive_int,
-        help=f"batch sizes (default: {' '.join(map(str, DEFAULT_SIZES))}; with --train the "
+        type=arguments.number_list(int),
+        metavar="N[,N...]",
+        help=f"batch sizes (default: {','.join(map(str, DEFAULT_SIZES))}; with --train the "
         "training default)",
     )
     bench.add_argument(
@@ -42,9 +42,8 @@ def add(commands: argparse._SubParsersAction) -> None:
     )
     bench.add_argument(
         "--train",
-        nargs="+",
-        choices=NAMES,
-        metavar="ALGO",
+        type=arguments.name_list(NAMES),
+        metavar="ALGO[,ALGO...]",
         help="measure training throughput (whole iterations) of demos, ppo and/or mappo "
         "against env-only stepping, in alternation",
     )

@@ -27,7 +27,7 @@ def test_training_is_measured_against_env_only_stepping():
 
 
 def test_cli_bench_train_json(capsys):
-    args = ["bench", "--train", "ppo", "mappo", "--envs", "quadruped_flat", "--num-envs", "8"]
+    args = ["bench", "--train", "ppo,mappo", "--envs", "quadruped_flat", "--num-envs", "8"]
     assert main([*args, "--rounds", "1", "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)
     assert [r["algo"] for r in rows] == ["ppo", "mappo"]
@@ -38,7 +38,7 @@ def test_cli_bench_train_rejects_unknown_algorithm(capsys):
     with pytest.raises(SystemExit) as exit_info:
         main(["bench", "--train", "sac"])
     assert exit_info.value.code == 2
-    assert "invalid choice: 'sac'" in capsys.readouterr().err
+    assert "--train: unknown sac; choose from demos, ppo, mappo" in capsys.readouterr().err
 
 
 def test_cli_bench_train_takes_config_overrides(capsys):
