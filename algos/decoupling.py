@@ -68,12 +68,7 @@ def decouple(
         raise ValueError(f"thresholds must be >= 0, got eta {eta}, eta_motor {eta_motor}")
     owned = membership > 0
     branches = membership.shape[0]
-    weak = [
-        (i, j)
-        for i in range(branches)
-        for j in range(branches)
-        if i != j and float(relative[i, j]) < eta and (owned[j] & ~owned[i]).any()
-    ]
+    weak = [(i, j) for i, j in connections(membership) if float(relative[i, j]) < eta]
     mask = cut_connections(membership, weak, mask)
     removed_motors = []
     if motor is not None and eta_motor is not None:
@@ -90,6 +85,30 @@ def decouple(
                     f"{1 / int(owned[:, m].sum()):.3g}"
                 )
     return Decoupling(mask, weak, removed_motors, independent_subsets(mask))
+
+
+def connections(
+    membership: torch.Tensor, mask: torch.Tensor | None = None
+) -> list[tuple[int, int]]:
+    """Every connection i -> j there is to cut: branch i has outputs on motors of branch j that
+    are not also its own (and, with `mask`, keeps at least one of them)."""
+    owned = membership > 0
+    branches = membership.shape[0]
+    found = []
+    for i in range(branches):
+        for j in range(branches):
+            off_branch = owned[j] & ~owned[i]
+            if i != j and off_branch.any() and (mask is None or (mask[i, off_branch] > 0).any()):
+                found.append((i, j))
+    return found
+
+
+def decoupling_by_cutting(
+    membership: torch.Tensor, removed: Sequence[tuple[int, int]], mask: torch.Tensor | None = None
+) -> Decoupling:
+    """The decoupling that cuts exactly the connections `removed`, on top of `mask`."""
+    new_mask = cut_connections(membership, removed, mask)
+    return Decoupling(new_mask, list(removed), [], independent_subsets(new_mask))
 
 
 def cut_connections(

@@ -26,9 +26,10 @@ import torch
 from mademos.algos.acceleration import torch_threads
 from mademos.algos.decoupling import (
     Decoupling,
+    connections,
     cut_connections,
     decouple,
-    independent_subsets,
+    decoupling_by_cutting,
     subset_names,
 )
 from mademos.algos.demos import ConnectionMeter, relative_strength
@@ -115,7 +116,6 @@ def connection_costs(
     run's mask."""
     actor = run.actor_critic.actor
     kept_mask = actor.mask.clone()
-    owned = actor.branch_motors > 0
     agents = list(actor.agents)
 
     def returns() -> np.ndarray:
@@ -127,22 +127,18 @@ def connection_costs(
     whole = returns()
     costs = []
     try:
-        for i, source in enumerate(agents):
-            for j, target in enumerate(agents):
-                off_branch = owned[j] & ~owned[i]
-                if i == j or not (kept_mask[i, off_branch] > 0).any():
-                    continue
-                actor.mask.copy_(cut_connections(actor.branch_motors, [(i, j)], kept_mask))
-                lost = whole - returns()
-                costs.append(
-                    {
-                        "from": source,
-                        "to": target,
-                        "return_lost": float(lost.mean()),
-                        "return_lost_ci95": ci95(lost),
-                        "fraction_lost": float(lost.mean() / max(abs(whole.mean()), 1e-9)),
-                    }
-                )
+        for i, j in connections(actor.branch_motors, kept_mask):
+            actor.mask.copy_(cut_connections(actor.branch_motors, [(i, j)], kept_mask))
+            lost = whole - returns()
+            costs.append(
+                {
+                    "from": agents[i],
+                    "to": agents[j],
+                    "return_lost": float(lost.mean()),
+                    "return_lost_ci95": ci95(lost),
+                    "fraction_lost": float(lost.mean() / max(abs(whole.mean()), 1e-9)),
+                }
+            )
     finally:
         actor.mask.copy_(kept_mask)
     return costs
@@ -243,8 +239,7 @@ def _cheap_cut(
         for c in costs
         if c["fraction_lost"] < max_loss
     ]
-    new_mask = cut_connections(membership, cheap, mask)
-    return Decoupling(new_mask, cheap, [], independent_subsets(new_mask))
+    return decoupling_by_cutting(membership, cheap, mask)
 
 
 def _rule(
@@ -330,15 +325,7 @@ def _by_hand(
 ) -> Decoupling:
     """The decoupling that cuts the connections listed in `cut`, or all but those in `keep`."""
     if cut is not None:
-        removed = parse_connections(cut, agents, "--cut")
-    else:
-        kept = set(parse_connections(keep, agents, "--keep")) if keep else set()
-        owned = membership > 0
-        removed = [
-            (i, j)
-            for i in range(len(agents))
-            for j in range(len(agents))
-            if i != j and (i, j) not in kept and (owned[j] & ~owned[i]).any()
-        ]
-    new_mask = cut_connections(membership, removed, mask)
-    return Decoupling(new_mask, removed, [], independent_subsets(new_mask))
+        return decoupling_by_cutting(membership, parse_connections(cut, agents, "--cut"), mask)
+    kept = set(parse_connections(keep, agents, "--keep")) if keep else set()
+    removed = [pair for pair in connections(membership) if pair not in kept]
+    return decoupling_by_cutting(membership, removed, mask)
