@@ -12,11 +12,11 @@ from typing import Protocol
 import torch
 from torch import nn
 
-from mademos.algos.acceleration import Compiled, network_precision
 from mademos.algos.actors import Actor
 from mademos.algos.critic import Critic
 from mademos.algos.normalizer import RunningNormalizer
 from mademos.algos.storage import RolloutStorage
+from mademos.algos.torch_runtime import Compiled, network_precision
 
 RATIOS = ("auto", "joint", "per_agent")
 

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mademos.robustness import read_rows
+from mademos.workflows.robustness import read_rows
 
 
 def read_sweep(path: Path) -> list[dict]:

@@ -26,7 +26,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from mademos.run import evaluate, load_run
+from mademos.loaded_run import load_run
+from mademos.workflows.evaluation import evaluate
 
 ROBOTS, SEED, HARDEST_ROW = 64, 1, 9
 WALKS_VELOCITY, WALKS_UPRIGHT = 0.9, 63 / 64

@@ -3,8 +3,8 @@
 A branch controller has the per-agent interface of the multi-agent view in local action mode:
 the observations of the agents it drives ({agent: [N, d_i]}, or {agent: [d_i]} for one robot)
 in, each agent's actions on its own branch's motors ({agent: [N, m_i]} or [m_i]) out, in
-action units (target = env.action_offset + action_scale * action). `mademos.transfer.compose` puts
-controllers and learned branch policies together.
+action units (target = env.action_offset + action_scale * action). `mademos.workflows.transfer`
+puts controllers and learned branch policies together.
 """
 
 from __future__ import annotations

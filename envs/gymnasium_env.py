@@ -1,7 +1,7 @@
 """The registered envs in Gymnasium: one robot as a `gymnasium.Env` (the centralized
 observation, every motor's action), and the batched env as its vector entry point.
 
-`import mademos` registers every env NAME as `mademos/NAME-v0` (`mademos.catalog`):
+`import mademos` registers every env NAME as `mademos/NAME-v0` (`mademos.env_names`):
 
     gymnasium.make("mademos/humanoid_terrain-v0")                      # one robot
     gymnasium.make_vec("mademos/humanoid_terrain-v0", num_envs=512,

@@ -5,8 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from mademos.catalog import env_config_dir, registered
 from mademos.config import build, load_yaml, merge, to_dict
+from mademos.env_names import env_config_dir, registered
 from mademos.envs.config import EnvConfig, RewardConfig
 from mademos.envs.locomotion import LocomotionEnv
 from mademos.errors import ConfigError

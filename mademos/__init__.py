@@ -17,8 +17,8 @@ register_gymnasium_ids()  # gymnasium.make("mademos/NAME-v0"); the envs load on 
 
 def load_run(run_dir, checkpoint="last"):
     """Loads a training run: its config, `make_env(num_envs, view=...)`, `parallel_env()` and a
-    deterministic `policy(obs)` that answers each env in its own form. See `mademos.run`."""
-    from mademos.run import load_run as load  # imports torch: only when a run is loaded
+    deterministic `policy(obs)` that answers each env in its own form. See `mademos.loaded_run`."""
+    from mademos.loaded_run import load_run as load  # imports torch: only when a run is loaded
 
     return load(run_dir, checkpoint)
 

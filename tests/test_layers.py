@@ -1,8 +1,9 @@
 """The layers: every module imports only from its own layer and the ones below it.
 
 Lowest first: errors and config tools; the robot model (no MuJoCo, no torch); envs (MuJoCo,
-no torch) and algos (torch, no MuJoCo), side by side and blind to each other; training; the
-application. Imports inside functions count too.
+no torch) and algos (torch, no MuJoCo), side by side and blind to each other; training; a
+loaded run; the workflows on runs and the interop adapters, side by side; the commands. Imports
+inside functions count too.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ LAYERS = [
             "mademos.errors",
             "mademos.config",
             "mademos.gl_backend",
-            "mademos.catalog",
+            "mademos.env_names",
             "mademos.defaults",
         ),
         ("mujoco", "torch"),
@@ -37,6 +38,8 @@ LAYERS = [
     ("envs", ("mademos.envs",), ("torch",)),
     ("algos", ("mademos.algos",), ("mujoco",)),
     ("training", ("mademos.training",), ()),
+    ("runs", ("mademos.loaded_run",), ()),
+    ("workflows", ("mademos.workflows",), ()),
     ("interop", ("mademos.interop",), ()),
     ("commands", ("mademos.commands", "mademos.cli", "mademos.__main__"), ()),
     ("application", ("mademos",), ()),
@@ -47,7 +50,9 @@ RANK = {
     "envs": 2,
     "algos": 2,
     "training": 3,
+    "runs": 4,
     "application": 4,
+    "workflows": 5,
     "interop": 5,
     "commands": 6,
 }

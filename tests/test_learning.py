@@ -8,9 +8,10 @@ from __future__ import annotations
 
 import pytest
 
-from mademos.run import evaluate, load_run
+from mademos.loaded_run import load_run
 from mademos.training import train_config
 from mademos.training.trainer import Trainer
+from mademos.workflows.evaluation import evaluate
 
 
 def walks(algo: str, env: str, steps: int, run_dir) -> dict[str, float]:

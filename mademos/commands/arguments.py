@@ -4,6 +4,8 @@ motor), argparse types for lists, and the help formatter that shows every defaul
 from __future__ import annotations
 
 import argparse
+import json
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -22,6 +24,15 @@ class DefaultsShown(argparse.HelpFormatter):
             return text
         shown = ",".join(map(str, default)) if isinstance(default, list) else default
         return f"{text} (default: {shown})"
+
+
+def add_json_argument(parser: argparse.ArgumentParser, instead_of: str = "a table") -> None:
+    parser.add_argument("--json", action="store_true", help=f"print JSON instead of {instead_of}")
+
+
+def print_result(args: argparse.Namespace, result: Any, as_text: Callable[[Any], str]) -> None:
+    """Prints a command's `result`: indented JSON with `--json`, else `as_text(result)`."""
+    print(json.dumps(result, indent=2) if args.json else as_text(result))
 
 
 def add_set_argument(parser: argparse.ArgumentParser) -> None:

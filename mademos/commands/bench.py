@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 
 from mademos.algos.names import NAMES
 from mademos.benchmarking import DEFAULT_ENVS, DEFAULT_SIZES
@@ -34,9 +33,7 @@ def add(commands: argparse._SubParsersAction) -> None:
         "--threads", type=arguments.positive_int, default=2, help="physics worker threads"
     )
     bench.add_argument("--seconds", type=float, default=3.0, help="measuring time per figure")
-    bench.add_argument(
-        "--json", action="store_true", help="print JSON, one object per env and size"
-    )
+    arguments.add_json_argument(bench, "a table (one object per env and size)")
     bench.add_argument(
         "--pettingzoo", action="store_true", help="measure the single-robot PettingZoo env instead"
     )
@@ -65,12 +62,11 @@ def run(args: argparse.Namespace) -> None:
     for name in args.envs:
         load_env_dict(name)  # fail on an unknown env before measuring anything
     if args.pettingzoo:
-        rates = {name: bench.bench_parallel_env(name, args.seconds) for name in args.envs}
-        if args.json:
-            print(json.dumps([{"env": n, "parallel_env_steps_per_s": r} for n, r in rates.items()]))
-        else:
-            for name, rate in rates.items():
-                print(f"{name:<22} single-robot PettingZoo env: {rate:,.0f} steps/s")
+        rates = [
+            {"env": name, "parallel_env_steps_per_s": bench.bench_parallel_env(name, args.seconds)}
+            for name in args.envs
+        ]
+        arguments.print_result(args, rates, _rates_table)
         return
     if args.train:
         from mademos.benchmarking import training as train_bench
@@ -80,14 +76,17 @@ def run(args: argparse.Namespace) -> None:
         assignments = dict(parse_assignment(text) for text in args.set)
         sizes = args.num_envs or [train_config.RunnerConfig().num_envs]
         trained = train_bench.run(args.train, args.envs, sizes, args.rounds, assignments)
-        if args.json:
-            print(json.dumps([r.as_dict() for r in trained], indent=2))
-        else:
-            print(train_bench.format_table(trained))
+        table = train_bench.format_table(trained)
+        arguments.print_result(args, [r.as_dict() for r in trained], lambda _: table)
         return
     sizes = args.num_envs or bench.DEFAULT_SIZES
     results = bench.run(args.envs, sizes, args.threads, args.seconds)
-    if args.json:
-        print(json.dumps([r.as_dict() for r in results], indent=2))
-    else:
-        print(bench.format_table(results))
+    table = bench.format_table(results)
+    arguments.print_result(args, [r.as_dict() for r in results], lambda _: table)
+
+
+def _rates_table(rates: list[dict]) -> str:
+    return "\n".join(
+        f"{r['env']:<22} single-robot PettingZoo env: {r['parallel_env_steps_per_s']:,.0f} steps/s"
+        for r in rates
+    )

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 
 from mademos.commands import arguments
 
@@ -17,7 +16,7 @@ def add(commands: argparse._SubParsersAction) -> None:
     branches.add_argument(
         "robot", help="a bundled robot (quadruped, humanoid, quadruped_arm) or a URDF path"
     )
-    branches.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    arguments.add_json_argument(branches)
     branches.set_defaults(run=run)
 
 
@@ -26,24 +25,22 @@ def run(args: argparse.Namespace) -> None:
     from mademos.robot import Robot
 
     robot = Robot.resolve(args.robot)
-    if args.json:
-        print(
-            json.dumps(
-                {
-                    "robot": robot.name,
-                    "motors": list(robot.motors),
-                    "branches": {name: list(joints) for name, joints in robot.branches.items()},
-                },
-                indent=2,
-            )
-        )
-        return
+    record = {
+        "robot": robot.name,
+        "motors": list(robot.motors),
+        "branches": {name: list(joints) for name, joints in robot.branches.items()},
+    }
+    arguments.print_result(args, record, lambda _: _tree_and_branches(robot))
+
+
+def _tree_and_branches(robot) -> str:
     counts = f"{robot.num_motors} motors, {len(robot.branches)} branches"
-    print(f"robot {robot.name}: {counts} ({robot.path})")
-    print("\nkinematic tree:")
-    for line in robot.tree_lines():
-        print("  " + line)
+    lines = [f"robot {robot.name}: {counts} ({robot.path})", "", "kinematic tree:"]
+    lines += ["  " + line for line in robot.tree_lines()]
     width = max(len(name) for name in robot.branches)
-    print("\nbranches:")
-    for name, joints in robot.branches.items():
-        print(f"  {name:<{width}}  {len(joints):>2}  {', '.join(joints)}")
+    lines += ["", "branches:"]
+    lines += [
+        f"  {name:<{width}}  {len(joints):>2}  {', '.join(joints)}"
+        for name, joints in robot.branches.items()
+    ]
+    return "\n".join(lines)

@@ -8,6 +8,7 @@ from pathlib import Path
 from mademos.algos.names import NAMES
 from mademos.commands import arguments
 from mademos.defaults import EVAL_ROBOTS
+from mademos.errors import MademosError
 
 
 def add(commands: argparse._SubParsersAction) -> None:
@@ -52,14 +53,29 @@ def add(commands: argparse._SubParsersAction) -> None:
         help="evaluation episodes of all robots",
     )
     comparison.add_argument("--out", required=True, help="the runs' directory (reused)")
+    comparison.add_argument(
+        "--launcher",
+        choices=["serial", "ray"],
+        default="serial",
+        help="serial: the runs one after another here; ray: each run a Ray task, on a local "
+        "Ray instance or the cluster at --address (pip install 'mademos[ray]')",
+    )
+    comparison.add_argument(
+        "--address",
+        help="the Ray cluster to join, e.g. auto or ray://HEAD:10001 (default: start a local "
+        "instance); --out must be on a path every node sees",
+    )
     arguments.add_set_argument(comparison)
     comparison.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> None:
     """Trains the missing runs of algorithms x seeds on one env; curves and a table."""
-    from mademos.compare import compare, output_path
     from mademos.config import parse_assignment
+
+    if args.address is not None and args.launcher != "ray":
+        raise MademosError("--address is the Ray cluster's: it needs --launcher ray")
+    from mademos.workflows.compare import compare, output_path
 
     assignments = dict(parse_assignment(text) for text in args.set)
     flags = {"runner.total_steps": args.steps, "runner.num_envs": args.num_envs}
@@ -72,6 +88,8 @@ def run(args: argparse.Namespace) -> None:
         assignments=assignments,
         num_envs=args.eval_envs,
         episodes=args.episodes,
+        launcher=args.launcher,
+        address=args.address,
     )
     print(markdown, end="")
     table, curves = (

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 from mademos.commands import arguments
@@ -74,13 +73,13 @@ def add(commands: argparse._SubParsersAction) -> None:
         help="measure C with L-p norms of this p (default: the run's demos.p), to compare runs "
         "trained with different p on one scale",
     )
-    decoupling.add_argument("--json", action="store_true", help="print the record as JSON")
+    arguments.add_json_argument(decoupling, "a summary")
     decoupling.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> None:
     """Decouples a demos run and prints its independent subsets."""
-    from mademos.decoupling import decouple_run
+    from mademos.workflows.decouple import decouple_run
 
     record = decouple_run(
         args.run_dir,
@@ -96,17 +95,19 @@ def run(args: argparse.Namespace) -> None:
         p=args.p,
         episodes=args.episodes,
     )
-    if args.json:
-        print(json.dumps(record, indent=2))
-        return
-    for cost in record["connection_costs"] or []:
-        print(
-            f"  {cost['from']}->{cost['to']}: cut alone, the return drops by "
-            f"{cost['return_lost']:.3f} ± {cost['return_lost_ci95']:.3f} "
-            f"({100 * cost['fraction_lost']:.1f}%)"
-        )
+    written = Path(args.run_dir) / "checkpoints" / "decoupled.pt"
+    arguments.print_result(args, record, lambda _: _summary(record, written))
+
+
+def _summary(record: dict, written: Path) -> str:
+    lines = [
+        f"  {cost['from']}->{cost['to']}: cut alone, the return drops by "
+        f"{cost['return_lost']:.3f} ± {cost['return_lost_ci95']:.3f} "
+        f"({100 * cost['fraction_lost']:.1f}%)"
+        for cost in record["connection_costs"] or []
+    ]
     rule = f"eta {record['eta']}" if record["rule"] == "strength" else record["rule"]
-    print(
+    lines.append(
         f"{rule}: removed {len(record['removed'])} of "
         f"{len(record['branches']) * (len(record['branches']) - 1)} branch connections"
         + (
@@ -115,6 +116,9 @@ def run(args: argparse.Namespace) -> None:
             else ""
         )
     )
-    for number, subset in enumerate(record["subsets"], start=1):
-        print(f"  subset {number}: {', '.join(subset)}")
-    print(f"written: {Path(args.run_dir) / 'checkpoints' / 'decoupled.pt'}")
+    lines += [
+        f"  subset {number}: {', '.join(subset)}"
+        for number, subset in enumerate(record["subsets"], start=1)
+    ]
+    lines.append(f"written: {written}")
+    return "\n".join(lines)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 
 from mademos.commands import arguments
 
@@ -14,7 +13,7 @@ def add(commands: argparse._SubParsersAction) -> None:
         formatter_class=arguments.DefaultsShown,
         help="list the registered envs and their agents",
     )
-    listing.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    arguments.add_json_argument(listing)
     listing.set_defaults(run=run)
 
 
@@ -44,17 +43,19 @@ def run(args: argparse.Namespace) -> None:
                 },
             }
         )
-    if args.json:
-        print(json.dumps(rows, indent=2))
-        return
-    print(
+    arguments.print_result(args, rows, _table)
+
+
+def _table(rows: list[dict]) -> str:
+    lines = [
         f"{'env':<24} {'robot':<14} {'ground':<8} {'motors':>6} {'obs':>4}  branches (obs/motors)"
-    )
+    ]
     for row in rows:
         branches = ", ".join(f"{b} {s['obs']}/{s['motors']}" for b, s in row["branches"].items())
         ground = "terrain" if row["terrain"] else "flat"
-        print(
+        lines.append(
             f"{row['env']:<24} {row['robot']:<14} {ground:<8} {row['motors']:>6} "
             f"{row['global_obs']:>4}  {branches}"
         )
-    print("\nterrain: any URDF on the default terrain env (mademos train --urdf PATH)")
+    lines += ["", "terrain: any URDF on the default terrain env (mademos train --urdf PATH)"]
+    return "\n".join(lines)

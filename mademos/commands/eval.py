@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 
 from mademos.commands import arguments
 from mademos.defaults import EVAL_ROBOTS, EVAL_SEED
@@ -39,13 +38,14 @@ def add(commands: argparse._SubParsersAction) -> None:
     evaluation.add_argument(
         "--by-term", action="store_true", help="also the return of each reward term"
     )
-    evaluation.add_argument("--json", action="store_true", help="print the report as JSON")
+    arguments.add_json_argument(evaluation, "one line")
     evaluation.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> None:
     """Evaluates a run's deterministic policy for --episodes episodes of all robots."""
-    from mademos.run import evaluate, load_run
+    from mademos.loaded_run import load_run
+    from mademos.workflows.evaluation import evaluate
 
     run = load_run(args.run_dir, args.checkpoint)
     broken = arguments.malfunction_overrides(args)
@@ -70,10 +70,10 @@ def run(args: argparse.Namespace) -> None:
         **measured,
         **run.checkpoint,
     }
-    print(
-        json.dumps(result, indent=2)
-        if args.json
-        else "  ".join(
-            f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in result.items()
-        )
+    arguments.print_result(args, result, _one_line)
+
+
+def _one_line(result: dict) -> str:
+    return "  ".join(
+        f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in result.items()
     )

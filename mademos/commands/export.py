@@ -26,7 +26,7 @@ def add(commands: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> None:
     """Writes a run's policy (and its branch policies) as TorchScript or ONNX into RUN/export/."""
-    from mademos.export import export_run
+    from mademos.workflows.policy_export import export_run
 
     for path in export_run(args.run_dir, args.checkpoint, args.format):
         print(path)

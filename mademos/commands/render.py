@@ -40,7 +40,7 @@ def add(commands: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> None:
     """Writes a video of a run's policy on one robot."""
-    from mademos.render import render_run
+    from mademos.workflows.video import render_run
 
     frames = render_run(
         args.run_dir,

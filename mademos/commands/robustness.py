@@ -38,7 +38,7 @@ def add(commands: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> None:
     """Sweeps a malfunction's level over runs of one env; writes a CSV and a plot."""
-    from mademos.robustness import sweep
+    from mademos.workflows.robustness import sweep
 
     rows = sweep(
         args.runs,

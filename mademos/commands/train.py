@@ -8,7 +8,6 @@ import time
 from pathlib import Path
 
 from mademos.commands import arguments
-from mademos.config import set_dotted, to_dict
 from mademos.errors import MademosError
 
 
@@ -151,7 +150,7 @@ def _train(args: argparse.Namespace, trainer, run_dir: Path, quiet: bool) -> Non
         )
         raise SystemExit(130)
     if args.video:
-        from mademos.render import render_run
+        from mademos.workflows.video import render_run
 
         render_run(run_dir, run_dir / "plots" / "policy.gif", seconds=args.video, fps=12)
     print(run_dir)
@@ -186,13 +185,13 @@ def env_label(config) -> str:
 def _resumed_config(run_dir: Path, args: argparse.Namespace, flags: dict, assignments: dict):
     """The config of the run in `run_dir` with the new flags and `--set` values, and whether
     there is a checkpoint to resume from (a run stopped before its first save starts again)."""
-    from mademos.config import build
     from mademos.training import train_config
     from mademos.training.run_dir import RunDir
 
     files = RunDir(run_dir)
     files.require("--resume")
-    config = train_config.from_record(files.read_config(), where=str(files.config_path))
+    record, where = files.read_config(), str(files.config_path)
+    config = train_config.from_record(record, where)
     given_env = ("env", args.env, config.env_name)
     for name, given, kept in (given_env, ("algo", args.algo, config.algo)):
         if given is not None and given != kept:
@@ -204,8 +203,7 @@ def _resumed_config(run_dir: Path, args: argparse.Namespace, flags: dict, assign
             f"--resume {run_dir}: a run resumes with the {config.runner.num_envs} robots it was "
             f"started with, not --num-envs {args.num_envs}"
         )
-    data = set_dotted(to_dict(config), {k: v for k, v in flags.items() if v is not None})
-    config = build(train_config.TrainConfig, set_dotted(data, assignments), where="config")
+    config = train_config.resumed(record, where, flags, assignments)
     if files.has_checkpoint():
         return config, True
     print(

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 
 from mademos.commands import arguments
 from mademos.defaults import EVAL_ROBOTS, EVAL_SEED
@@ -34,22 +33,24 @@ def add(commands: argparse._SubParsersAction) -> None:
     transferring.add_argument(
         "--seed", type=int, default=EVAL_SEED, help="episode k resets with SEED + k"
     )
-    transferring.add_argument("--json", action="store_true", help="print the result as JSON")
+    arguments.add_json_argument(transferring, "a summary")
     transferring.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> None:
     """Evaluates a run's branches on a task, the task's controller driving the holding arms."""
     from mademos.training.run_dir import RunDir
-    from mademos.transfer import summary_rows, transfer
+    from mademos.workflows.transfer import summary_rows, transfer
 
     result = transfer(
         args.run_dir, args.task, args.checkpoint, args.episodes, args.num_envs, args.seed
     )
-    if args.json:
-        print(json.dumps(result, indent=2))
-        return
-    width = max(len(label) for label, _ in summary_rows(result))
-    for label, value in summary_rows(result):
-        print(f"{label:<{width}}  {value}")
-    print(f"written: {RunDir(args.run_dir).transfer_path(args.task, args.checkpoint)}")
+    written = RunDir(args.run_dir).transfer_path(args.task, args.checkpoint)
+    arguments.print_result(args, result, lambda _: _summary(summary_rows(result), written))
+
+
+def _summary(rows: list[tuple[str, str]], written) -> str:
+    width = max(len(label) for label, _ in rows)
+    return "\n".join(
+        [f"{label:<{width}}  {value}" for label, value in rows] + [f"written: {written}"]
+    )

@@ -29,7 +29,7 @@ from benchmarl.environments.common import Task, TaskClass
 from torchrl.data import Composite
 from torchrl.envs import EnvBase
 
-from mademos.catalog import registered
+from mademos.env_names import registered
 from mademos.envs.multiagent import ACTION_MODES
 from mademos.errors import ConfigError
 from mademos.interop.torchrl_env import TorchRLEnv

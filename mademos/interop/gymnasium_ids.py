@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import gymnasium as gym
 
-from mademos.catalog import env_id, registered
+from mademos.env_names import env_id, registered
 
 SINGLE_ROBOT = "mademos.envs.gymnasium_env:SingleRobotEnv"
 BATCHED = "mademos.envs.gymnasium_env:batched"

@@ -12,12 +12,12 @@ from typing import NamedTuple
 import numpy as np
 import torch
 
-from mademos.algos.acceleration import Compiled, network_precision, torch_threads
 from mademos.algos.demos import ConnectionMeter
 from mademos.algos.ppo import ActorCritic, PPOConfig
 from mademos.algos.storage import RolloutStorage
+from mademos.algos.torch_runtime import Compiled, network_precision, torch_threads
 from mademos.envs.multiagent import BatchedMultiAgentEnv
-from mademos.training.policies import ActionSplitter
+from mademos.training.policy_for_env import ActionSplitter
 
 
 class EpisodeTracker:

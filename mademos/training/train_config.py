@@ -17,12 +17,12 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-from mademos.algos.acceleration import PRECISIONS
 from mademos.algos.demos import DemosConfig
 from mademos.algos.names import DEFAULT_ALGO
 from mademos.algos.ppo import PPOConfig
 from mademos.algos.registry import ALGORITHMS, algorithm
-from mademos.config import build, load_yaml, merge, set_dotted
+from mademos.algos.torch_runtime import PRECISIONS
+from mademos.config import build, load_yaml, merge, set_dotted, to_dict
 from mademos.defaults import DEFAULT_ENV, TRAIN_ROBOTS, TRAIN_STEPS
 from mademos.envs.config import EnvConfig
 from mademos.envs.registry import env_config
@@ -239,9 +239,7 @@ def resolve(
     algo = algo or given.get("algo") or DEFAULT_ALGO
     env = env or given.get("env_name") or DEFAULT_ENV
     algorithm(algo)  # a clear error before any file is read for it
-    data = merge(given, {"algo": algo, "env_name": env})
-    data = set_dotted(data, {k: v for k, v in (flags or {}).items() if v is not None})
-    data = set_dotted(data, assignments or {})
+    data = overridden(merge(given, {"algo": algo, "env_name": env}), flags, assignments)
     data.pop("record", None)  # written by the run that starts from this config
     overrides = data.pop("env", None) or {}
     if not isinstance(overrides, Mapping):
@@ -251,6 +249,27 @@ def resolve(
         )
     data["env"] = env_config(env, dict(overrides))
     return build(TrainConfig, data, where="config")
+
+
+def resumed(
+    record: Mapping[str, Any],
+    where: str,
+    flags: dict[str, Any] | None = None,
+    assignments: dict[str, Any] | None = None,
+) -> TrainConfig:
+    """The config of a run that resumes: its record (`from_record`) with the flags and `--set`
+    values applied as a new run's are, and every value checked again."""
+    data = overridden(to_dict(from_record(record, where)), flags, assignments)
+    return build(TrainConfig, data, where="config")
+
+
+def overridden(
+    data: Mapping[str, Any], flags: dict[str, Any] | None, assignments: dict[str, Any] | None
+) -> dict[str, Any]:
+    """Config data with the command line's flags (those given, not None) set, then its
+    dotted `--set` assignments."""
+    data = set_dotted(data, {k: v for k, v in (flags or {}).items() if v is not None})
+    return set_dotted(data, assignments or {})
 
 
 def from_record(data: Mapping[str, Any], where: str) -> TrainConfig:

@@ -15,13 +15,13 @@ from typing import Any
 import torch
 from tqdm import tqdm
 
-from mademos.algos.acceleration import use_bfloat16
 from mademos.algos.decoupling import decouple
 from mademos.algos.demos import relative_strength
 from mademos.algos.freezing import FrozenBranches
 from mademos.algos.ppo import PPO
 from mademos.algos.registry import algorithm
 from mademos.algos.storage import RolloutStorage
+from mademos.algos.torch_runtime import use_bfloat16
 from mademos.config import to_dict
 from mademos.envs.multiagent import BatchedMultiAgentEnv
 from mademos.errors import ConfigError
@@ -36,7 +36,7 @@ from mademos.training.old_records import (
     upgrade_policy_state,
 )
 from mademos.training.plots import connection_grid, learning_curve, read_metrics
-from mademos.training.policies import make_actor_critic
+from mademos.training.policy_for_env import make_actor_critic
 from mademos.training.run_dir import RunDir
 from mademos.training.run_env import run_env
 from mademos.training.stop_signals import StopRequest

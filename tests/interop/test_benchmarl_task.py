@@ -11,7 +11,7 @@ from benchmarl.algorithms import MappoConfig
 from benchmarl.experiment import Experiment, ExperimentConfig
 from benchmarl.models.mlp import MlpConfig
 
-from mademos.catalog import registered
+from mademos.env_names import registered
 from mademos.errors import ConfigError
 from mademos.interop.benchmarl_task import MademosTask
 

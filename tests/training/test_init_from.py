@@ -8,7 +8,7 @@ import torch
 
 from mademos.algos.freezing import branch_entries
 from mademos.cli import main
-from mademos.run import load_run
+from mademos.loaded_run import load_run
 from mademos.training import train_config
 from mademos.training.trainer import Trainer
 from tests.conftest import FLOAT32

@@ -11,8 +11,8 @@ from mademos.cli import main
 from mademos.config import load_yaml
 from mademos.envs import registry
 from mademos.envs.config import RewardConfig
+from mademos.loaded_run import load_run
 from mademos.robot import Robot
-from mademos.run import load_run
 from mademos.training import train_config
 
 QUICK = ["--num-envs", "4", "--steps", "96", "--set", "runner.progress=false"]

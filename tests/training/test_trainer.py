@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import torch
 
-from mademos.algos.acceleration import network_precision
+from mademos.algos.torch_runtime import network_precision
 from mademos.cli import main
 from mademos.training import train_config
 from mademos.training.loggers import wandb_settings

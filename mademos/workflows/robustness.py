@@ -17,9 +17,10 @@ import numpy as np
 
 from mademos.defaults import EVAL_ROBOTS, EVAL_SEED
 from mademos.errors import MademosError
-from mademos.run import evaluate, load_run
+from mademos.loaded_run import load_run
 from mademos.training.atomic import atomic_open
 from mademos.training.run_dir import DECOUPLED, RunDir
+from mademos.workflows.evaluation import evaluate
 
 MEASURES = ("episode_return", "forward_velocity", "survival_rate")
 

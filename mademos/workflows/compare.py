@@ -18,18 +18,14 @@ from typing import Any
 import numpy as np
 
 from mademos.defaults import EVAL_ROBOTS
-from mademos.errors import MademosError
-from mademos.run import evaluate, load_run
+from mademos.loaded_run import load_run
 from mademos.training import train_config
 from mademos.training.plots import read_metrics, seed_spread_curves
 from mademos.training.run_dir import DECOUPLED, RunDir
-from mademos.training.trainer import Trainer
+from mademos.workflows.evaluation import evaluate
+from mademos.workflows.launchers import PlannedRun, launch
 
 MEASURES = ("forward_velocity", "survival_rate", "episode_return")
-
-
-class Stopped(MademosError):
-    """A stop request (Ctrl-C, SIGTERM) ended a run of the comparison early."""
 
 
 def run_path(out: Path, env: str, algo: str, seed: int) -> Path:
@@ -42,39 +38,26 @@ def output_path(out: Path, env: str, name: str) -> Path:
     return out / f"{Path(env).stem}-{name}"
 
 
-def train_missing(
+def planned_runs(
     env: str,
     algos: Sequence[str],
     seeds: Sequence[int],
     out: Path,
     flags: dict[str, Any] | None = None,
     assignments: dict[str, Any] | None = None,
-) -> list[Path]:
-    """Trains every (algo, seed) run of `env` that has not finished: a stopped one is resumed,
-    a missing one started with the resolved config (`flags` and `assignments` as for `mademos
-    train`). Returns the run directories."""
-    paths = []
-    for algo in algos:
-        for seed in seeds:
-            path = run_path(out, env, algo, seed)
-            paths.append(path)
-            files = RunDir(path)
-            if files.plot_path("learning_curve.png").is_file():
-                continue  # finished
-            if files.has_checkpoint():
-                config = train_config.from_record(files.read_config(), str(files.config_path))
-                trainer = Trainer(config, path, resume=True)
-            else:
-                run_flags = {**(flags or {}), "runner.seed": seed}
-                config = train_config.resolve(algo, env, flags=run_flags, assignments=assignments)
-                trainer = Trainer(config, path)
-            try:
-                trainer.train()
-            finally:
-                trainer.close()
-            if trainer.stopped:
-                raise Stopped(f"stopped during {path}; run the same compare again to go on")
-    return paths
+) -> list[PlannedRun]:
+    """Every (algo, seed) run of `env` in `out`, each with its config resolved (`flags` and
+    `assignments` as for `mademos train`) and so checked before any training starts."""
+    return [
+        PlannedRun(
+            run_path(out, env, algo, seed),
+            train_config.resolve(
+                algo, env, flags={**(flags or {}), "runner.seed": seed}, assignments=assignments
+            ),
+        )
+        for algo in algos
+        for seed in seeds
+    ]
 
 
 def evaluations(paths: Sequence[Path], num_envs: int, episodes: int) -> list[dict[str, Any]]:
@@ -151,12 +134,17 @@ def compare(
     assignments: dict[str, Any] | None = None,
     num_envs: int = EVAL_ROBOTS,
     episodes: int = 1,
+    launcher: str = "serial",
+    address: str | None = None,
 ) -> str:
-    """Trains what is missing, then writes OUT/<env>-learning_curves.png,
+    """Trains what is missing (a stopped run resumes; `launcher`: `serial` or `ray`, with
+    `address` a Ray cluster's), then writes OUT/<env>-learning_curves.png,
     OUT/<env>-comparison.md and OUT/<env>-comparison.json; returns the markdown table."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    paths = train_missing(env, algos, seeds, out, flags, assignments)
+    runs = planned_runs(env, algos, seeds, out, flags, assignments)
+    launch(runs, launcher, address)
+    paths = [run.path for run in runs]
     curves: dict[str, list[dict[str, list[float]]]] = defaultdict(list)
     for path in paths:
         curves[RunDir(path).read_config()["algo"]].append(read_metrics(RunDir(path).metrics_path))

@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 import torch
 
-from mademos.algos import acceleration
-from mademos.algos.acceleration import (
+from mademos.algos import torch_runtime
+from mademos.algos.torch_runtime import (
     Compiled,
     cpu_has_native_bfloat16,
     torch_threads,
@@ -36,7 +36,7 @@ def test_unreadable_cpuinfo_means_no_native_bfloat16(tmp_path):
 
 @pytest.mark.parametrize("native", [True, False])
 def test_auto_precision_follows_the_hardware(native, monkeypatch):
-    monkeypatch.setattr(acceleration, "cpu_has_native_bfloat16", lambda: native)
+    monkeypatch.setattr(torch_runtime, "cpu_has_native_bfloat16", lambda: native)
     assert use_bfloat16("auto", CPU) is native
     assert use_bfloat16("bfloat16", CPU) is True
     assert use_bfloat16("float32", CPU) is False

@@ -7,7 +7,7 @@ import pytest
 import torch
 
 from mademos.envs import BatchedMultiAgentEnv, make
-from mademos.training.policies import ActionSplitter
+from mademos.training.policy_for_env import ActionSplitter
 
 WAIST_ROBOT = [
     ("waist", "revolute", "pelvis", "chest"),

@@ -9,8 +9,8 @@ import pytest
 import torch
 
 from mademos.cli import main
-from mademos.decoupling import decouple_run
-from mademos.run import load_run
+from mademos.loaded_run import load_run
+from mademos.workflows.decouple import decouple_run
 
 
 @pytest.mark.parametrize("algo", ["demos", "ppo", "mappo"])

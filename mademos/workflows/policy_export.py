@@ -20,7 +20,7 @@ from torch import nn
 from mademos.algos.ppo import ActorCritic
 from mademos.algos.registry import algorithm
 from mademos.errors import MademosError
-from mademos.run import LoadedRun, load_run
+from mademos.loaded_run import LoadedRun, load_run
 from mademos.training.atomic import atomic_open
 
 

@@ -23,7 +23,6 @@ from typing import Any
 import numpy as np
 import torch
 
-from mademos.algos.acceleration import torch_threads
 from mademos.algos.decoupling import (
     Decoupling,
     connections,
@@ -34,13 +33,15 @@ from mademos.algos.decoupling import (
 )
 from mademos.algos.demos import ConnectionMeter, relative_strength
 from mademos.algos.registry import algorithm
+from mademos.algos.torch_runtime import torch_threads
 from mademos.defaults import EVAL_ROBOTS, EVAL_SEED
 from mademos.errors import MademosError
-from mademos.run import POLICY_THREADS, LoadedRun, ci95, evaluate, load_run
+from mademos.loaded_run import POLICY_THREADS, LoadedRun, load_run
 from mademos.training import checkpoint as checkpoints
 from mademos.training.atomic import atomic_open
 from mademos.training.plots import decoupling_heatmap
 from mademos.training.run_dir import DECOUPLED, RunDir
+from mademos.workflows.evaluation import ci95, evaluate
 
 CRITERIA = ("strength", "ablation")
 

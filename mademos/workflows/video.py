@@ -19,8 +19,8 @@ from mademos.config import merge
 from mademos.defaults import EVAL_SEED
 from mademos.envs.rendering import RobotCamera
 from mademos.errors import MademosError
-from mademos.run import load_run
-from mademos.transfer import composed_for_task, task_overrides
+from mademos.loaded_run import load_run
+from mademos.workflows.transfer import composed_for_task, task_overrides
 
 FORMATS = (".gif", ".mp4")
 

@@ -8,7 +8,7 @@ import shutil
 import pytest
 
 from mademos.cli import main
-from mademos.decoupling import decouple_run
+from mademos.workflows.decouple import decouple_run
 
 
 def test_a_sweep_writes_its_csv_and_plot_with_demos_removal_as_its_own_line(
@@ -63,7 +63,7 @@ def test_runs_of_different_envs_are_refused(finished_run, tmp_path, capsys):
 
 
 def test_a_sweep_into_its_own_out_evaluates_only_what_it_lacks(finished_run, tmp_path, monkeypatch):
-    from mademos import robustness
+    from mademos.workflows import robustness
 
     calls = []
     real = robustness.evaluate
@@ -85,7 +85,7 @@ def test_a_sweep_into_its_own_out_evaluates_only_what_it_lacks(finished_run, tmp
 
 def test_a_sweep_of_another_malfunction_into_the_same_out_is_refused(finished_run, tmp_path):
     from mademos.errors import MademosError
-    from mademos.robustness import sweep
+    from mademos.workflows.robustness import sweep
 
     noise = {"kind": "noise", "motors": ["FL_calf_joint"], "branch": None}
     sweep([finished_run("ppo")], noise, [0.5], tmp_path, num_envs=2)

@@ -12,8 +12,8 @@ import pytest
 from mademos.cli import main
 from mademos.envs.controllers import PostureController
 from mademos.errors import ConfigError
-from mademos.run import load_run
-from mademos.transfer import ComposedPolicy, task_overrides, transfer
+from mademos.loaded_run import load_run
+from mademos.workflows.transfer import ComposedPolicy, task_overrides, transfer
 
 ARMS = ["left_arm", "right_arm"]
 

@@ -11,11 +11,12 @@ import pytest
 import torch
 
 from mademos.cli import main
-from mademos.decoupling import decouple_run
 from mademos.errors import ConfigError
-from mademos.run import evaluate, load_run
+from mademos.loaded_run import load_run
 from mademos.training import train_config
 from mademos.training.trainer import Trainer
+from mademos.workflows.decouple import decouple_run
+from mademos.workflows.evaluation import evaluate
 from tests.conftest import FLOAT32
 
 LEGS = ["FL_leg", "FR_leg", "RL_leg", "RR_leg"]

@@ -28,9 +28,10 @@ from mademos.envs.controllers import PostureController, grasp_controller
 from mademos.envs.multiagent import BatchedMultiAgentEnv
 from mademos.envs.registry import env_config, load_env_dict, registered
 from mademos.errors import ConfigError
-from mademos.run import LoadedRun, Observations, evaluate, load_run
+from mademos.loaded_run import LoadedRun, Observations, load_run
 from mademos.training.atomic import atomic_open
 from mademos.training.run_dir import RunDir
+from mademos.workflows.evaluation import evaluate
 
 TASK_SECTION = "held_object"
 
