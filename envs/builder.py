@@ -39,6 +39,7 @@ GROUND_BITS = (1, 0)  # (contype, conaffinity)
 ROBOT_BITS = (0, 1)
 ROBOT_SELF_BITS = (2, 3)
 CONTACT_FOUND = 1 << int(mujoco.mjtConDataField.mjCONDATA_FOUND)
+GROUND_CONTACTS = ("all", "feet")
 
 
 @dataclass
@@ -55,6 +56,11 @@ class BuilderConfig:
         self_collision: let the robot's own links collide with each other.
         cylinders_as_capsules: collide URDF cylinders as capsules (much cheaper contacts).
         drop_height: clearance [m] above the ground of the lowest point in the home pose.
+        solver_iterations: the most iterations of MuJoCo's constraint solver per physics step
+            (its default; it stops earlier where it has converged).
+        line_search_iterations: the most line-search iterations in each (MuJoCo's default).
+        ground_contact: which links touch the ground: `all`, or `feet` (the robot's feet
+            alone; the other links pass through it, and its `collision` reward never fires).
     """
 
     kp: float = 40.0
@@ -66,6 +72,18 @@ class BuilderConfig:
     self_collision: bool = False
     cylinders_as_capsules: bool = True
     drop_height: float = 0.002
+    solver_iterations: int = 100
+    line_search_iterations: int = 50
+    ground_contact: str = "all"
+
+    def __post_init__(self):
+        if self.solver_iterations < 1 or self.line_search_iterations < 1:
+            raise ValueError("solver_iterations and line_search_iterations must be at least 1")
+        if self.ground_contact not in GROUND_CONTACTS:
+            raise ValueError(
+                f"ground_contact must be one of {', '.join(GROUND_CONTACTS)}, "
+                f"got '{self.ground_contact}'"
+            )
 
 
 def ground_material(spec: mujoco.MjSpec, squares: float) -> str:
@@ -120,6 +138,8 @@ def build_spec(
     spec = mujoco.MjSpec()
     spec.modelname = robot.name
     spec.option.timestep = config.timestep
+    spec.option.iterations = config.solver_iterations
+    spec.option.ls_iterations = config.line_search_iterations
     spec.compiler.degree = False
     spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_FALSE
     spec.worldbody.add_light(
@@ -271,6 +291,8 @@ def _add_inertial_and_geoms(
     body.iquat = _quat(origin[:3, :3] @ axes)
     body.inertia = moments
     bits = ROBOT_SELF_BITS if config.self_collision else ROBOT_BITS
+    if config.ground_contact == "feet" and link.name not in robot.feet:
+        bits = (bits[0], bits[1] & ~GROUND_BITS[0])  # the ground's contype bit: not this link
     for index, collision in enumerate(link.collisions):
         _add_geom(robot, link.name, index, collision, body, bits, config, meshes)
 

@@ -24,6 +24,7 @@ class SimConfig(BuilderConfig):
     nthread: int = 2
 
     def __post_init__(self):
+        super().__post_init__()
         if self.timestep <= 0 or self.substeps < 1 or self.nthread < 1:
             raise ValueError("timestep must be positive, substeps and nthread at least 1")
 

@@ -37,6 +37,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("default")
+            # another library's use of its own deprecated parts is for it to fix, not for the
+            # user to read before every training
+            warnings.filterwarnings("ignore", category=DeprecationWarning)
+            warnings.filterwarnings("default", category=DeprecationWarning, module="mademos")
             args.run(args)
     except MademosError as err:
         print(f"mademos: error: {err}", file=sys.stderr)

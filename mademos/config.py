@@ -119,6 +119,17 @@ def difference(data: Mapping[str, Any], base: Mapping[str, Any]) -> dict[str, An
     return changed
 
 
+def dotted(data: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """A nested dict's leaves by dotted key: {"a": {"b": 1}} -> {"a.b": 1}."""
+    flat = {}
+    for key, value in data.items():
+        if isinstance(value, Mapping) and value:
+            flat.update(dotted(value, f"{prefix}{key}."))
+        else:
+            flat[f"{prefix}{key}"] = value
+    return flat
+
+
 def set_dotted(data: Mapping[str, Any], assignments: Mapping[str, Any]) -> dict[str, Any]:
     """Applies {"a.b.c": value} assignments to a nested dict copy."""
     result = dict(data)

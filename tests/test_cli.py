@@ -222,3 +222,19 @@ def test_every_option_of_every_command_says_what_it_does():
     assert missing == []
     help_text = commands.choices["eval"].format_help()
     assert "(default: 64)" in help_text and "(default: last)" in help_text
+
+
+def test_another_librarys_deprecation_is_not_shown_but_ours_is(monkeypatch, recwarn):
+    import warnings
+
+    from mademos.commands import envs
+
+    def run(args):
+        for module in ("torch.jit._script", "mademos.training.trainer"):
+            warnings.warn_explicit(
+                f"{module} is old", DeprecationWarning, f"{module}.py", 1, module=module
+            )
+
+    monkeypatch.setattr(envs, "run", run)
+    assert main(["envs"]) == 0
+    assert [str(w.message) for w in recwarn] == ["mademos.training.trainer is old"]

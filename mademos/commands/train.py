@@ -203,7 +203,9 @@ def _resumed_config(run_dir: Path, args: argparse.Namespace, flags: dict, assign
             f"--resume {run_dir}: a run resumes with the {config.runner.num_envs} robots it was "
             f"started with, not --num-envs {args.num_envs}"
         )
-    config = train_config.resumed(record, where, flags, assignments)
+    resumed = train_config.resumed(record, where, flags, assignments)
+    _say_what_changes(run_dir, config, resumed)
+    config = resumed
     if files.has_checkpoint():
         return config, True
     print(
@@ -212,3 +214,29 @@ def _resumed_config(run_dir: Path, args: argparse.Namespace, flags: dict, assign
     )
     files.forget_unsaved_start()
     return config, False
+
+
+# settings that change how far or how visibly a run trains, not what it learns
+UNCHANGING = ("runner.total_steps", "runner.progress", "runner.logger")
+
+
+def _say_what_changes(run_dir: Path, kept, resumed) -> None:
+    """Tells the user which recorded settings a `--resume ... --set` changes: from there on
+    the run is no longer the one it started as (config.yaml records the new values)."""
+    from mademos.config import difference, dotted, to_dict
+
+    before = dotted(to_dict(kept))
+    changed = {
+        key: value
+        for key, value in dotted(difference(to_dict(resumed), to_dict(kept))).items()
+        if key not in UNCHANGING
+    }
+    if changed:
+        said = ", ".join(
+            f"{key} {before.get(key)!r} -> {value!r}" for key, value in changed.items()
+        )
+        print(
+            f"mademos: {run_dir} resumes with changed settings ({said}); from here on it is "
+            "not the run it started as, and its config.yaml records the new values",
+            file=sys.stderr,
+        )

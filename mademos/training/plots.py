@@ -64,10 +64,13 @@ def seed_spread_curves(
         steps = np.asarray(runs[0]["env_steps"][:length])
         for axis, column in zip(axes, ("episode_return", "forward_velocity"), strict=True):
             values = np.array([m[column][:length] for m in runs])
-            axis.plot(steps, np.nanmean(values, axis=0), label=f"{label} ({len(runs)} seeds)")
-            axis.fill_between(
-                steps, np.nanmin(values, axis=0), np.nanmax(values, axis=0), alpha=0.2
-            )
+            # an iteration in which no seed finished an episode has no return: drawn as a gap
+            seen = ~np.isnan(values).all(axis=0)
+            mean, low, high = (np.full(length, np.nan) for _ in range(3))
+            mean[seen] = np.nanmean(values[:, seen], axis=0)
+            low[seen], high[seen] = np.nanmin(values[:, seen], 0), np.nanmax(values[:, seen], 0)
+            axis.plot(steps, mean, label=f"{label} ({len(runs)} seeds)")
+            axis.fill_between(steps, low, high, alpha=0.2)
     for axis, name in zip(axes, ("mean episode return", "forward velocity [m/s]"), strict=True):
         axis.set(xlabel="env steps", title=name)
         axis.grid(alpha=0.3)

@@ -103,7 +103,7 @@ def table(rows: Sequence[dict[str, Any]]) -> str:
             values = np.array([r[measure] for r in group])
             cells.append(f"{values.mean():.3f} ± {values.std():.3f}")
         seeds = ",".join(str(r["seed"]) for r in group)
-        steps = f"{min(r['env_steps'] for r in group) / 1e6:.1f}M"
+        steps = steps_said(min(r["env_steps"] for r in group))
         lines.append(f"| {label} | {seeds} | {steps} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -123,6 +123,13 @@ def term_table(rows: Sequence[dict[str, Any]]) -> str:
             f"| {key.removeprefix('return_')} | " + " | ".join(f"{m:.3f}" for m in means) + " |"
         )
     return "\n".join(lines) + "\n"
+
+
+def steps_said(steps: int) -> str:
+    """Env steps for a table: 20.0M, 350k, or the number itself below a thousand."""
+    if steps >= 1_000_000:
+        return f"{steps / 1e6:.1f}M"
+    return f"{steps / 1e3:.0f}k" if steps >= 1000 else str(steps)
 
 
 def compare(

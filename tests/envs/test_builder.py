@@ -67,6 +67,34 @@ def test_robot_stands_five_seconds_under_zero_action(name):
     assert np.linalg.norm(data.qpos[:2] - start[:2]) < 0.1
 
 
+def test_solver_iterations_come_from_config_with_mujocos_defaults():
+    robot = Robot.bundled("quadruped")
+    default, fewer = build_model(robot), build_model(robot, BuilderConfig(solver_iterations=4))
+    empty = mujoco.MjModel.from_xml_string("<mujoco/>")
+    assert (default.opt.iterations, default.opt.ls_iterations) == (
+        empty.opt.iterations,
+        empty.opt.ls_iterations,
+    )
+    assert fewer.opt.iterations == 4
+
+
+def test_with_feet_contact_only_the_feet_touch_the_ground():
+    robot = Robot.bundled("humanoid")
+    model = build_model(robot, BuilderConfig(ground_contact="feet"))
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    data.qpos[2] = 0.0  # the whole body sunk into the ground: only the feet collide
+    mujoco.mj_forward(model, data)
+    touching = {
+        model.body(model.geom_bodyid[c.geom[i]]).name
+        for c in data.contact[: data.ncon]
+        for i in (0, 1)
+    }
+    assert data.ncon > 0 and touching - {"world"} == set(robot.feet)
+    with pytest.raises(ValueError, match="ground_contact must be one of all, feet"):
+        BuilderConfig(ground_contact="hands")
+
+
 def test_contacts_are_robot_ground_only_by_default():
     robot = Robot.bundled("humanoid")
     model = build_model(robot)

@@ -63,11 +63,16 @@ def test_a_run_keeps_its_pose_when_the_robots_pose_file_changes(finished_run, mo
     env.close()
 
 
-def test_resume_with_set_rewrites_the_record(finished_run, tmp_path):
+def test_resume_with_set_rewrites_the_record_and_says_so(finished_run, tmp_path, capsys):
     run = shutil.copytree(finished_run("ppo"), tmp_path / "run")
     before = load_yaml(run / "config.yaml")
     args = ["train", "--resume", str(run), "--steps", "768"]
     assert main([*args, "--set", "env.commands.forward_velocity=0.4"]) == 0
+    said = capsys.readouterr().err
+    velocity = before["env"]["commands"]["forward_velocity"]
+    assert (
+        f"resumes with changed settings (env.commands.forward_velocity {velocity!r} -> 0.4)" in said
+    )
     after = load_yaml(run / "config.yaml")
     assert after["env"]["commands"]["forward_velocity"] == 0.4
     assert after["runner"]["total_steps"] == 768

@@ -18,7 +18,7 @@ def test_compare_trains_what_is_missing_and_reuses_what_is_there(tmp_path, capsy
     names = sorted(p.name for p in out.iterdir() if p.is_dir())
     assert names == [f"quadruped_flat-{a}-s{s}" for a in ("demos", "ppo") for s in (0, 1)]
     markdown = (out / "quadruped_flat-comparison.md").read_text()
-    assert "| demos | 0,1 | 0.0M |" in markdown and "| ppo | 0,1 |" in markdown
+    assert "| demos | 0,1 | 96 |" in markdown and "| ppo | 0,1 |" in markdown  # not "0.0M"
     assert "| reward term | demos | ppo |" in markdown and "| gait_pose |" in markdown
     assert len(json.loads((out / "quadruped_flat-comparison.json").read_text())) == 4
     assert (out / "quadruped_flat-learning_curves.png").stat().st_size > 0
