@@ -22,6 +22,15 @@ from mademos.algos.networks import GroupedMLP, mlp
 
 class Actor(nn.Module):
     """Base: a diagonal Gaussian policy over n motors with a learned state-independent std.
+    Every actor takes the same arguments (the algorithm registry builds any of them alike).
+
+    Args:
+        obs_index: agent -> indices of its local observation in the global one.
+        branch_motor_index: agent -> indices of its branch's motors.
+        obs_dim: D, the global observation size.
+        num_motors: n.
+        hidden: the hidden sizes of its MLPs (default: the actor's `HIDDEN`).
+        init_std: the action std at the start.
 
     Attributes:
         agents: branch names.
@@ -29,9 +38,20 @@ class Actor(nn.Module):
         log_std: [n] learned log standard deviation.
     """
 
-    def __init__(self, agents: Sequence[str], num_motors: int, init_std: float):
+    HIDDEN: tuple[int, ...] = ()
+
+    def __init__(
+        self,
+        obs_index: Mapping[str, Sequence[int]],
+        branch_motor_index: Mapping[str, Sequence[int]],
+        obs_dim: int,
+        num_motors: int,
+        hidden: Sequence[int] | None = None,
+        init_std: float = 1.0,
+    ):
         super().__init__()
-        self.agents, self.num_motors = list(agents), num_motors
+        self.agents, self.num_motors = list(obs_index), num_motors
+        self.hidden = tuple(hidden or self.HIDDEN)
         self.log_std = nn.Parameter(torch.full((num_motors,), float(torch.tensor(init_std).log())))
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
@@ -80,28 +100,15 @@ class BranchNetworks(nn.Module):
 
 class CentralizedActor(Actor):
     """One MLP [512, 256, 128] ELU on the global observation. In the multi-agent env's global
-    mode each agent carries an equal share of the action.
+    mode each agent carries an equal share of the action. Of `obs_index` only the agents'
+    names are used (the network sees the whole observation), and `branch_motor_index` not at
+    all."""
 
-    Args:
-        obs_index: agent -> indices of its local observation (only the agents' names are
-            used: the network sees the whole observation).
-        branch_motor_index: agent -> its branch's motors (unused; every actor takes the same
-            arguments).
-        obs_dim: D, the global observation size.
-        num_motors: n.
-    """
+    HIDDEN = (512, 256, 128)
 
-    def __init__(
-        self,
-        obs_index: Mapping[str, Sequence[int]],
-        branch_motor_index: Mapping[str, Sequence[int]],
-        obs_dim: int,
-        num_motors: int,
-        hidden: Sequence[int] = (512, 256, 128),
-        init_std: float = 1.0,
-    ):
-        super().__init__(list(obs_index), num_motors, init_std)
-        self.net = mlp(obs_dim, hidden, num_motors, output_gain=0.01)
+    def __init__(self, obs_index, branch_motor_index, obs_dim, num_motors, *args, **kwargs):
+        super().__init__(obs_index, branch_motor_index, obs_dim, num_motors, *args, **kwargs)
+        self.net = mlp(obs_dim, self.hidden, num_motors, output_gain=0.01)
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         return self.net(obs)
@@ -113,28 +120,15 @@ class CentralizedActor(Actor):
 
 class BranchActor(Actor):
     """Base of the per-branch actors: one MLP [256, 128, 64] per branch on its local
-    observation, all evaluated in one grouped pass.
+    observation, all evaluated in one grouped pass."""
 
-    Args:
-        obs_index: agent -> indices of its local observation in the global one.
-        branch_motor_index: agent -> indices of its branch's motors.
-        obs_dim: D, the global observation size.
-        num_motors: n.
-    """
+    HIDDEN = (256, 128, 64)
 
-    def __init__(
-        self,
-        obs_index: Mapping[str, Sequence[int]],
-        branch_motor_index: Mapping[str, Sequence[int]],
-        obs_dim: int,
-        num_motors: int,
-        hidden: Sequence[int] = (256, 128, 64),
-        init_std: float = 1.0,
-    ):
-        super().__init__(list(obs_index), num_motors, init_std)
+    def __init__(self, obs_index, branch_motor_index, obs_dim, num_motors, *args, **kwargs):
+        super().__init__(obs_index, branch_motor_index, obs_dim, num_motors, *args, **kwargs)
         self.branch_motor_lists = [list(branch_motor_index[a]) for a in self.agents]
         self.obs_lists = [list(obs_index[a]) for a in self.agents]
-        self.branches = BranchNetworks(obs_index, obs_dim, hidden, self.output_sizes())
+        self.branches = BranchNetworks(obs_index, obs_dim, self.hidden, self.output_sizes())
 
     def output_sizes(self) -> list[int]:
         """Each branch MLP's output size."""
