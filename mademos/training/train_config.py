@@ -247,6 +247,7 @@ def resolve(
             f"config.env: expected a mapping of env settings (the env's name is env_name), "
             f"got {overrides!r}"
         )
+    refuse_settings_in_absent_parts(to_dict(env_config(env)), assignments or {}, env)
     data["env"] = env_config(env, dict(overrides))
     return build(TrainConfig, data, where="config")
 
@@ -259,8 +260,33 @@ def resumed(
 ) -> TrainConfig:
     """The config of a run that resumes: its record (`from_record`) with the flags and `--set`
     values applied as a new run's are, and every value checked again."""
-    data = overridden(to_dict(from_record(record, where)), flags, assignments)
-    return build(TrainConfig, data, where="config")
+    kept = to_dict(from_record(record, where))
+    refuse_settings_in_absent_parts(kept["env"], assignments or {}, kept["env_name"])
+    return build(TrainConfig, overridden(kept, flags, assignments), where="config")
+
+
+def refuse_settings_in_absent_parts(
+    env: Mapping[str, Any], assignments: Mapping[str, Any], env_name: str
+) -> None:
+    """A `--set env.PART.KEY=V` where the env has no PART (its terrain, its held object: null)
+    would switch the part on with every other value at its default: refused, naming the part.
+    Setting the whole part (`env.terrain={}`) stays possible."""
+    for key in assignments:
+        parts = key.split(".")
+        if parts[0] != "env":
+            continue
+        node: Any = env
+        for depth, part in enumerate(parts[1:-1], start=2):
+            if not isinstance(node, Mapping) or part not in node:
+                break
+            node = node[part]
+            if node is None:
+                absent = ".".join(parts[:depth])
+                raise ConfigError(
+                    f"--set {key}: {env_name} has no {parts[depth - 1]} ({absent} is null), so "
+                    f"this would add one with every other value at its default; train an env "
+                    f"that has one, or set the whole part ({absent}={{...}})"
+                )
 
 
 def overridden(

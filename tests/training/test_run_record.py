@@ -11,6 +11,7 @@ from mademos.cli import main
 from mademos.config import load_yaml
 from mademos.envs import registry
 from mademos.envs.config import RewardConfig
+from mademos.errors import ConfigError
 from mademos.loaded_run import load_run
 from mademos.robot import Robot
 from mademos.training import train_config
@@ -129,3 +130,15 @@ def test_a_run_recorded_before_runs_kept_their_env_loads_with_a_warning(finished
         config = train_config.from_record(old, where="old/config.yaml")
     assert config.env_name == "quadruped_flat" and config.env.episode_length_s == 5.0
     assert config.env.commands.forward_velocity == 0.6
+
+
+def test_a_setting_inside_a_part_the_env_lacks_is_refused_naming_the_part(capsys):
+    args = ["config", "--algo", "ppo", "--env", "quadruped_flat"]
+    assert main([*args, "--set", "env.terrain.min_step=0.07"]) == 2
+    said = capsys.readouterr().err
+    assert "--set env.terrain.min_step: quadruped_flat has no terrain (env.terrain is null)" in said
+    config = train_config.resolve("ppo", "quadruped_flat", assignments={"env.terrain": {}})
+    assert config.env.terrain is not None  # the whole part, on purpose
+    asked = {"env.held_object.mass": 1.0}
+    with pytest.raises(ConfigError, match="has no held_object"):
+        train_config.resolve("demos", "humanoid_terrain", assignments=asked)
