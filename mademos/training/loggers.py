@@ -89,7 +89,8 @@ class SafeLogger:
 class WandbLogger(SafeLogger):
     """Weights & Biases: online when an account is configured (WANDB_API_KEY or a login),
     offline otherwise. The project is `project` when given, else WANDB_PROJECT, else
-    `mademos`; WANDB_MODE and WANDB_ENTITY, when set, win over our choices."""
+    `mademos`; WANDB_MODE, WANDB_ENTITY and WANDB_DIR (default: the run directory), when set,
+    win over our choices."""
 
     name = "wandb"
 
@@ -105,13 +106,12 @@ class WandbLogger(SafeLogger):
         try:
             import wandb
 
-            settings = wandb_settings(os.environ)
+            settings = wandb_settings(os.environ, run_dir)
             if project is not None:
                 settings["project"] = project
             self.backend = wandb.init(
                 **settings,
                 name=name,
-                dir=str(run_dir),
                 config=config,
                 id=resume_id,
                 resume="allow" if resume_id else None,
@@ -157,10 +157,11 @@ class TensorBoardLogger(SafeLogger):
         self.backend.close()
 
 
-def wandb_settings(environ: Mapping[str, str]) -> dict[str, str]:
-    """The project and mode to pass to wandb.init: ours only where wandb's environment
-    variables do not say (passing them would override WANDB_PROJECT and WANDB_MODE)."""
-    settings = {}
+def wandb_settings(environ: Mapping[str, str], run_dir: Path) -> dict[str, str]:
+    """The project, mode and directory to pass to wandb.init: ours (the directory: the run's)
+    only where wandb's environment variables do not say (passing them would override
+    WANDB_PROJECT, WANDB_MODE and WANDB_DIR)."""
+    settings = {} if "WANDB_DIR" in environ else {"dir": str(run_dir)}
     if "WANDB_PROJECT" not in environ:
         settings["project"] = "mademos"
     if "WANDB_MODE" not in environ:

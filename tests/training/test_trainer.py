@@ -256,6 +256,8 @@ def test_only_runs_long_enough_to_earn_back_compiling_are_compiled(iterations, c
 
 def test_wandb_settings_leave_wandbs_own_environment_variables_to_it(monkeypatch, tmp_path):
     monkeypatch.setattr(Path, "home", lambda: tmp_path)  # no login here
-    assert wandb_settings({}) == {"project": "mademos", "mode": "offline"}
-    assert wandb_settings({"WANDB_API_KEY": "k"})["mode"] == "online"
-    assert wandb_settings({"WANDB_MODE": "disabled", "WANDB_PROJECT": "mine"}) == {}
+    run = tmp_path / "run"
+    assert wandb_settings({}, run) == {"project": "mademos", "mode": "offline", "dir": str(run)}
+    assert wandb_settings({"WANDB_API_KEY": "k"}, run)["mode"] == "online"
+    theirs = {"WANDB_MODE": "disabled", "WANDB_PROJECT": "mine", "WANDB_DIR": "/elsewhere"}
+    assert wandb_settings(theirs, run) == {}
