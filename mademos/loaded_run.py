@@ -56,6 +56,15 @@ class LoadedRun:
     observation_index: dict[str, np.ndarray]
     decoupling: dict[str, Any] | None = None
 
+    def __repr__(self) -> str:
+        """One line: what was trained where, how far, and its subsets when decoupled."""
+        steps = f"{self.checkpoint['env_steps']:,} steps"
+        where = f"iteration {self.checkpoint['iteration']}, {steps}"
+        cut = ""
+        if self.decoupling is not None:
+            cut = ", decoupled into " + " ".join("{" + ", ".join(s) + "}" for s in self.subsets)
+        return f"LoadedRun({self.config.algo} on {self.config.env_name}, {where}{cut})"
+
     @property
     def subsets(self) -> list[list[str]]:
         """The independent subsets of branches: those of the decoupling for a decoupled

@@ -19,6 +19,7 @@ def test_load_run_gives_the_trained_actor_and_honours_each_mask_entry(tmp_path):
     loaded = load_run(tmp_path / "run")
     assert loaded.config == trainer.config
     assert loaded.checkpoint == {"iteration": 1, "env_steps": 384}
+    assert repr(loaded) == "LoadedRun(demos on quadruped_flat, iteration 1, 384 steps)"
     env = loaded.make_env(3, view="robots")
     obs, _ = env.reset(seed=0)
     env.close()

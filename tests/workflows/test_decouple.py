@@ -40,6 +40,7 @@ def test_a_huge_eta_leaves_every_branch_alone_and_writes_the_decoupled_run(demos
     actor = run.actor_critic.actor
     assert torch.equal(actor.mask, actor.branch_motors)
     assert run.subsets == [[leg] for leg in LEGS] and run.decoupling["eta"] == 1e9
+    assert repr(run).endswith("decoupled into {FL_leg} {FR_leg} {RL_leg} {RR_leg})")
     assert load_run(demos_run).subsets == [LEGS]  # the last checkpoint is not decoupled
 
     # every exported branch policy acts on its own motors only
