@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import re
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -68,3 +70,17 @@ def test_the_readme_example_of_other_tools_runs():
     exec(python_blocks()[3], namespace)
     assert namespace["obs"].shape == (8, 14)
     assert namespace["rollout"]["left_leg", "observation"].shape == (256, 10, 1, 20)
+
+
+def test_the_readme_example_of_other_tools_runs_as_a_script(tmp_path):
+    """Saved as a file and run in a fresh interpreter, without a `__main__` guard, as a user
+    would: SuperSuit's worker processes must not re-import the script (they did, and hung,
+    once importing torchrl had switched the process to spawn)."""
+    pytest.importorskip("supersuit")
+    pytest.importorskip("stable_baselines3")
+    script = tmp_path / "example.py"
+    script.write_text(python_blocks()[3])
+    done = subprocess.run(
+        [sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True, timeout=600
+    )
+    assert done.returncode == 0, done.stderr[-3000:]

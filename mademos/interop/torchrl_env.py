@@ -15,16 +15,23 @@ robots asked for.
 
 from __future__ import annotations
 
+import multiprocessing
 from typing import Any
 
-import numpy as np
-import torch
-from tensordict import TensorDict, TensorDictBase
-from torchrl.data import Bounded, Categorical, Composite, Unbounded
-from torchrl.envs import EnvBase
+# Importing torchrl sets the process's start method to spawn where nothing has fixed one, and
+# then an unguarded script (the README's example saved as a file) hangs in SuperSuit's worker
+# processes, which re-import it. Fixing the platform's own default first leaves the process
+# as it would be without torchrl (which keeps a method already set).
+multiprocessing.get_start_method()
 
-from mademos.envs.multiagent import ActionMode, BatchedMultiAgentEnv
-from mademos.envs.registry import make
+import numpy as np  # noqa: E402
+import torch  # noqa: E402
+from tensordict import TensorDict, TensorDictBase  # noqa: E402
+from torchrl.data import Bounded, Categorical, Composite, Unbounded  # noqa: E402
+from torchrl.envs import EnvBase  # noqa: E402
+
+from mademos.envs.multiagent import ActionMode, BatchedMultiAgentEnv  # noqa: E402
+from mademos.envs.registry import make  # noqa: E402
 
 
 class TorchRLEnv(EnvBase):
