@@ -190,8 +190,7 @@ def _resumed_config(run_dir: Path, args: argparse.Namespace, flags: dict, assign
 
     files = RunDir(run_dir)
     files.require("--resume")
-    record, where = files.read_config(), str(files.config_path)
-    config = train_config.from_record(record, where)
+    config = train_config.from_record(files.read_config(), where=str(files.config_path))
     given_env = ("env", args.env, config.env_name)
     for name, given, kept in (given_env, ("algo", args.algo, config.algo)):
         if given is not None and given != kept:
@@ -203,7 +202,7 @@ def _resumed_config(run_dir: Path, args: argparse.Namespace, flags: dict, assign
             f"--resume {run_dir}: a run resumes with the {config.runner.num_envs} robots it was "
             f"started with, not --num-envs {args.num_envs}"
         )
-    resumed = train_config.resumed(record, where, flags, assignments)
+    resumed = train_config.resumed(config, flags, assignments)
     _say_what_changes(run_dir, config, resumed)
     config = resumed
     if files.has_checkpoint():

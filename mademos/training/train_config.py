@@ -253,14 +253,13 @@ def resolve(
 
 
 def resumed(
-    record: Mapping[str, Any],
-    where: str,
+    recorded: TrainConfig,
     flags: dict[str, Any] | None = None,
     assignments: dict[str, Any] | None = None,
 ) -> TrainConfig:
-    """The config of a run that resumes: its record (`from_record`) with the flags and `--set`
-    values applied as a new run's are, and every value checked again."""
-    kept = to_dict(from_record(record, where))
+    """The config of a run that resumes: its recorded one (`from_record`) with the flags and
+    `--set` values applied as a new run's are, and every value checked again."""
+    kept = to_dict(recorded)
     refuse_settings_in_absent_parts(kept["env"], assignments or {}, kept["env_name"])
     return build(TrainConfig, overridden(kept, flags, assignments), where="config")
 
