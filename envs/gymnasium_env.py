@@ -30,12 +30,20 @@ class SingleRobotEnv(gym.Env):
     Args:
         name: the registered env.
         render_mode: None or `rgb_array`.
+        normalize_actions: the action space is [-1, 1] on every motor, mapped linearly onto
+            the motor's range (what Stable-Baselines3 and most single-agent libraries expect).
         overrides: env config overrides.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 50}  # noqa: RUF012
 
-    def __init__(self, name: str, render_mode: str | None = None, **overrides: Any):
+    def __init__(
+        self,
+        name: str,
+        render_mode: str | None = None,
+        normalize_actions: bool = False,
+        **overrides: Any,
+    ):
         sim = {"nthread": 1, **overrides.pop("sim", {})}
         self.batched: LocomotionEnv = make(
             name, num_envs=1, render_mode=render_mode, sim=sim, **overrides
@@ -43,6 +51,12 @@ class SingleRobotEnv(gym.Env):
         self.render_mode = render_mode
         self.observation_space = self.batched.single_observation_space
         self.action_space = self.batched.single_action_space
+        # action units = offset + scale * a: the identity, or [-1, 1] onto the motor's range
+        low, high = self.action_space.low.astype(np.float64), self.action_space.high
+        self._offset, self._scale = np.zeros_like(low), np.ones_like(low)
+        if normalize_actions:
+            self._offset, self._scale = (high + low) / 2, (high - low) / 2
+            self.action_space = gym.spaces.Box(-1.0, 1.0, low.shape, np.float32)
         self.metadata = {**self.metadata, "render_fps": round(1.0 / self.batched.dt)}
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -51,9 +65,8 @@ class SingleRobotEnv(gym.Env):
         return obs[0], info
 
     def step(self, action: np.ndarray):
-        obs, reward, terminated, truncated, info = self.batched.step(
-            np.asarray(action, dtype=np.float64)[None]
-        )
+        action = self._offset + self._scale * np.asarray(action, dtype=np.float64)
+        obs, reward, terminated, truncated, info = self.batched.step(action[None])
         if terminated[0] or truncated[0]:
             obs = final_observations(info)  # the batched env has already reset the robot
         return obs[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]), robot_info(info)

@@ -6,9 +6,12 @@ and `Motor` load the robot model on first use, `load_run` torch and the envs.
 
 from mademos.errors import ConfigError, MademosError, UrdfError
 from mademos.gl_backend import choose_mujoco_gl
+from mademos.openmp_wait import wait_passively
 
-# before anything imports MuJoCo, which reads MUJOCO_GL once (nothing above imports it)
+# before anything imports MuJoCo, which reads MUJOCO_GL once, and torch, which reads
+# OMP_WAIT_POLICY once (nothing above imports either)
 choose_mujoco_gl()
+wait_passively()
 
 from mademos.interop.gymnasium_ids import register_gymnasium_ids  # noqa: E402 (after MUJOCO_GL)
 

@@ -17,6 +17,7 @@ from importlib.metadata import version
 from mademos.commands import COMMANDS
 from mademos.commands.arguments import DefaultsShown
 from mademos.errors import MademosError
+from mademos.workflows import progress
 
 EXIT_BAD_INPUT = 2
 
@@ -41,7 +42,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             # user to read before every training
             warnings.filterwarnings("ignore", category=DeprecationWarning)
             warnings.filterwarnings("default", category=DeprecationWarning, module="mademos")
-            args.run(args)
+            with progress.shown():
+                args.run(args)
     except MademosError as err:
         print(f"mademos: error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from mademos.commands import arguments
 from mademos.defaults import EVAL_ROBOTS, EVAL_SEED
@@ -45,19 +46,21 @@ def add(commands: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> None:
     """Evaluates a run's deterministic policy for --episodes episodes of all robots."""
     from mademos.loaded_run import load_run
+    from mademos.workflows import progress
     from mademos.workflows.evaluation import evaluate
 
     run = load_run(args.run_dir, args.checkpoint)
     broken = arguments.malfunction_overrides(args)
-    measured = evaluate(
-        run,
-        num_envs=args.num_envs,
-        seed=args.seed,
-        terrain_level=args.terrain_level,
-        episodes=args.episodes,
-        by_term=args.by_term,
-        **broken,
-    )
+    with progress.labelled(f"eval {Path(args.run_dir).name} ({args.checkpoint})"):
+        measured = evaluate(
+            run,
+            num_envs=args.num_envs,
+            seed=args.seed,
+            terrain_level=args.terrain_level,
+            episodes=args.episodes,
+            by_term=args.by_term,
+            **broken,
+        )
     result = {
         "env": run.config.env_name,
         "algo": run.config.algo,

@@ -1,4 +1,4 @@
-"""`mademos export`: a run's policy as TorchScript or ONNX."""
+"""`mademos export`: a run's policy as a torch.export program, ONNX or TorchScript."""
 
 from __future__ import annotations
 
@@ -11,22 +11,27 @@ def add(commands: argparse._SubParsersAction) -> None:
     exporting = commands.add_parser(
         "export",
         formatter_class=arguments.DefaultsShown,
-        help="a run's policy as TorchScript or ONNX (RUN/export/policy.pt and one per branch)",
+        help="a run's policy as torch.export, ONNX or TorchScript (RUN/export/policy-last.pt2 "
+        "and one per branch)",
     )
     exporting.add_argument("run_dir", help="a run directory (what mademos train wrote)")
     arguments.add_checkpoint_argument(exporting)
     exporting.add_argument(
         "--format",
-        choices=["torchscript", "onnx"],
-        default="torchscript",
-        help="TorchScript (.pt) or ONNX (.onnx, input obs, output action)",
+        choices=["pt2", "onnx", "torchscript"],
+        default="pt2",
+        help="pt2: torch.export (load with torch.export.load(PATH).module()); onnx (input obs, "
+        "output action); torchscript (.pt, deprecated by torch, for libtorch deployments)",
+    )
+    exporting.add_argument(
+        "--out", metavar="DIR", help="the folder to write into (default: RUN/export)"
     )
     exporting.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> None:
-    """Writes a run's policy (and its branch policies) as TorchScript or ONNX into RUN/export/."""
+    """Writes a run's policy (and its branch policies) into RUN/export/ or --out."""
     from mademos.workflows.policy_export import export_run
 
-    for path in export_run(args.run_dir, args.checkpoint, args.format):
+    for path in export_run(args.run_dir, args.checkpoint, args.format, args.out):
         print(path)

@@ -8,6 +8,7 @@ What it writes, and where, is `RunDir`'s.
 from __future__ import annotations
 
 import dataclasses
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -37,6 +38,7 @@ from mademos.training.old_records import (
 )
 from mademos.training.plots import connection_grid, learning_curve, read_metrics
 from mademos.training.policy_for_env import make_actor_critic
+from mademos.training.progress_line import EpisodeLine, SlowUpdates
 from mademos.training.run_dir import RunDir
 from mademos.training.run_env import run_env
 from mademos.training.stop_signals import StopRequest
@@ -172,11 +174,13 @@ class Trainer:
         bar = tqdm(
             total=self.iterations * self.batch_steps,
             initial=self.iteration * self.batch_steps,
+            desc=self.run_dir.name,
             unit="step",
             unit_scale=True,
             dynamic_ncols=True,
             disable=not (self.config.runner.progress and self.group.is_main),
         )
+        episodes, slow = EpisodeLine(), SlowUpdates(torch.get_num_threads())
         if self.collector.act.compiled:
             bar.set_postfix_str("compiling the networks (once, about 15 s)")
         try:
@@ -184,9 +188,10 @@ class Trainer:
                 while self.iteration < self.iterations and not self.group.any(stop.requested):
                     row = self.run_iteration()
                     bar.update(self.batch_steps)
-                    bar.set_postfix(
-                        reward=f"{row['reward']:.3f}", steps_per_s=f"{row['steps_per_s']:,.0f}"
-                    )
+                    bar.set_postfix_str(episodes.said(row))
+                    warning = slow.check(row) if self.group.is_main else None
+                    if warning is not None:
+                        bar.write(warning, file=sys.stderr)
                     stopping = self.group.any(stop.requested)
                     if (
                         stopping

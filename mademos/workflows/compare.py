@@ -22,6 +22,7 @@ from mademos.loaded_run import load_run
 from mademos.training import train_config
 from mademos.training.plots import read_metrics, seed_spread_curves
 from mademos.training.run_dir import DECOUPLED, RunDir
+from mademos.workflows import progress
 from mademos.workflows.evaluation import evaluate
 from mademos.workflows.launchers import PlannedRun, launch
 
@@ -69,7 +70,8 @@ def evaluations(paths: Sequence[Path], num_envs: int, episodes: int) -> list[dic
                 continue
             run = load_run(path, checkpoint)
             label = run.config.algo + ("(removal)" if checkpoint == DECOUPLED else "")
-            measured = evaluate(run, num_envs, episodes=episodes, by_term=True)
+            with progress.labelled(f"evaluating {path.name} ({checkpoint})"):
+                measured = evaluate(run, num_envs, episodes=episodes, by_term=True)
             rows.append(
                 {
                     "label": label,

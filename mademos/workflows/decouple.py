@@ -41,6 +41,7 @@ from mademos.training import checkpoint as checkpoints
 from mademos.training.atomic import atomic_open
 from mademos.training.plots import decoupling_heatmap
 from mademos.training.run_dir import DECOUPLED, RunDir
+from mademos.workflows import progress
 from mademos.workflows.evaluation import ci95, evaluate
 
 CRITERIA = ("strength", "ablation")
@@ -71,14 +72,17 @@ def measure_connections(
     meter = ConnectionMeter(actor.branch_motors, run.config.demos.p if p is None else p)
     env = run.make_env(num_envs)  # the multi-agent view: each agent acts on every motor
     motors = list(env.robot.motors)
+    steps = steps or env.env.max_episode_steps
     try:
         obs, _ = env.reset(seed=seed)
-        for _ in range(steps or env.env.max_episode_steps):
-            with torch.no_grad(), torch_threads(POLICY_THREADS):
-                outputs = actor.branch_outputs(normalizer(torch.as_tensor(env.merge(obs))))
-                meter.add(*meter.measure(outputs))
-            actions = {a: outputs[:, i].double().numpy() for i, a in enumerate(env.agents)}
-            obs, *_ = env.step(actions)
+        with progress.labelled("measuring the connections"), progress.bar(steps) as bar:
+            for _ in range(steps):
+                with torch.no_grad(), torch_threads(POLICY_THREADS):
+                    outputs = actor.branch_outputs(normalizer(torch.as_tensor(env.merge(obs))))
+                    meter.add(*meter.measure(outputs))
+                actions = {a: outputs[:, i].double().numpy() for i, a in enumerate(env.agents)}
+                obs, *_ = env.step(actions)
+                bar.update()
     finally:
         env.close()
     return Measurement(meter.strength(), meter.motor(), motors)
@@ -125,12 +129,15 @@ def connection_costs(
         )
         return np.asarray(measured["episode_returns"])
 
-    whole = returns()
+    with progress.labelled("the policy as it is"):
+        whole = returns()
     costs = []
     try:
-        for i, j in connections(actor.branch_motors, kept_mask):
+        kept = connections(actor.branch_motors, kept_mask)
+        for n, (i, j) in enumerate(kept, 1):
             actor.mask.copy_(cut_connections(actor.branch_motors, [(i, j)], kept_mask))
-            lost = whole - returns()
+            with progress.labelled(f"cutting {agents[i]}->{agents[j]} ({n}/{len(kept)})"):
+                lost = whole - returns()
             costs.append(
                 {
                     "from": agents[i],
@@ -190,13 +197,17 @@ def decouple_run(
         raise MademosError(f"decouple: thresholds must be >= 0, got eta {eta}, motor {eta_motor}")
     if p is not None and p < 1:
         raise MademosError(f"decouple: p must be >= 1, got {p}")
-    measured = measure_connections(run, num_envs, steps, seed, p)
     actor = run.actor_critic.actor
     agents = list(actor.agents)
-    relative = relative_strength(measured.strength)
     costs = None
+    # a mask by hand is checked before anything is measured: a typo fails at once
+    by_hand = None
     if rule in ("cut", "keep"):
-        result = _by_hand(actor.branch_motors, actor.mask, agents, cut, keep)
+        by_hand = _by_hand(actor.branch_motors, actor.mask, agents, cut, keep)
+    measured = measure_connections(run, num_envs, steps, seed, p)
+    relative = relative_strength(measured.strength)
+    if by_hand is not None:
+        result = by_hand
     elif rule == "ablation":
         costs = connection_costs(run, num_envs, steps, seed, episodes)
         result = _cheap_cut(actor.branch_motors, actor.mask, agents, costs, max_loss)

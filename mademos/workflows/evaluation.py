@@ -12,6 +12,7 @@ from mademos.defaults import EVAL_ROBOTS, EVAL_SEED
 from mademos.envs.multiagent import BatchedMultiAgentEnv
 from mademos.errors import MademosError
 from mademos.loaded_run import LoadedRun, Observations
+from mademos.workflows import progress
 
 
 def evaluate(
@@ -57,13 +58,14 @@ def evaluate(
         if steps is None:
             steps = robots.max_episode_steps if seconds is None else round(seconds / robots.dt)
         episodes_run, target = [], []
-        for episode in range(episodes):
-            try:
-                obs, _ = env.reset(seed=seed + episode, options=options)
-            except ValueError as err:
-                raise MademosError(f"env '{run.config.env_name}': {err}") from err
-            target.append(float(robots.commands.values[:, 0].mean()))
-            episodes_run.append(_episode(env, obs, policy, steps, by_term, holds))
+        with progress.bar(episodes * steps) as bar:
+            for episode in range(episodes):
+                try:
+                    obs, _ = env.reset(seed=seed + episode, options=options)
+                except ValueError as err:
+                    raise MademosError(f"env '{run.config.env_name}': {err}") from err
+                target.append(float(robots.commands.values[:, 0].mean()))
+                episodes_run.append(_episode(env, obs, policy, steps, by_term, holds, bar.update))
     finally:
         env.close()
     totals = {key: np.concatenate([e[key] for e in episodes_run]) for key in episodes_run[0]}
@@ -96,11 +98,13 @@ def _episode(
     steps: int,
     by_term: bool,
     holds: bool,
+    stepped: Callable[[], object],
 ) -> dict[str, np.ndarray]:
-    """One episode of `steps` control steps from `obs`, each of the N robots counted while it
-    is up: its forward velocity summed (`moved`), its return (`earned`, and `term/<name>` per
-    reward term with `by_term`), its steps up (`alive_for`), whether it stayed `upright` and,
-    for a held object, whether it was `kept_object` and `unspilled`; each [N]."""
+    """One episode of `steps` control steps from `obs` (`stepped()` after each), each of the N
+    robots counted while it is up: its forward velocity summed (`moved`), its return
+    (`earned`, and `term/<name>` per reward term with `by_term`), its steps up (`alive_for`),
+    whether it stayed `upright` and, for a held object, whether it was `kept_object` and
+    `unspilled`; each [N]."""
     robots, first = env.env, env.agents[0]
     num_envs = robots.num_envs
     fell = np.zeros(num_envs, dtype=bool)
@@ -120,6 +124,7 @@ def _episode(
             dropped |= alive & info["dropped"]
             spilled |= alive & info["spilled"]
         fell |= terminated
+        stepped()
     return {
         "moved": moved,
         "earned": earned,

@@ -20,6 +20,7 @@ from mademos.errors import MademosError
 from mademos.loaded_run import load_run
 from mademos.training.atomic import atomic_open
 from mademos.training.run_dir import DECOUPLED, RunDir
+from mademos.workflows import progress
 from mademos.workflows.evaluation import evaluate
 
 MEASURES = ("episode_return", "forward_velocity", "survival_rate")
@@ -75,9 +76,10 @@ def sweep(
             key = (label, path.name, int(run.checkpoint["env_steps"]), level)
             if key not in measured:
                 broken = {**malfunction, "level": level}
-                report = evaluate(
-                    run, num_envs, seed=seed, episodes=episodes, malfunctions=[broken]
-                )
+                with progress.labelled(f"{label} {path.name} at level {level:g}"):
+                    report = evaluate(
+                        run, num_envs, seed=seed, episodes=episodes, malfunctions=[broken]
+                    )
                 measured[key] = {
                     "label": label,
                     "run": path.name,

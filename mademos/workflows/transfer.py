@@ -31,6 +31,7 @@ from mademos.errors import ConfigError
 from mademos.loaded_run import LoadedRun, Observations, load_run
 from mademos.training.atomic import atomic_open
 from mademos.training.run_dir import RunDir
+from mademos.workflows import progress
 from mademos.workflows.evaluation import evaluate
 
 TASK_SECTION = "held_object"
@@ -153,15 +154,16 @@ def transfer(
         replaced.extend(policy.replaced)
         return policy
 
-    metrics = evaluate(
-        run,
-        num_envs=num_envs,
-        seconds=seconds,
-        seed=seed,
-        episodes=episodes,
-        make_policy=composed,
-        **overrides,
-    )
+    with progress.labelled(f"{task} with {Path(run_dir).name} ({checkpoint})"):
+        metrics = evaluate(
+            run,
+            num_envs=num_envs,
+            seconds=seconds,
+            seed=seed,
+            episodes=episodes,
+            make_policy=composed,
+            **overrides,
+        )
     result = {
         "task": task,
         "run": str(run_dir),

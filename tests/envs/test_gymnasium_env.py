@@ -3,6 +3,8 @@ both autoreset modes, `gymnasium.make` / `make_vec`, and Stable-Baselines3's che
 
 from __future__ import annotations
 
+import warnings
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -110,12 +112,33 @@ def test_gymnasium_make_is_one_robot_and_make_vec_the_batched_env():
     batched.close()
 
 
+def test_normalized_actions_map_minus_one_to_one_onto_each_motors_range():
+    plain = gym.make("mademos/quadruped_flat-v0")
+    normalized = gym.make("mademos/quadruped_flat-v0", normalize_actions=True)
+    space = plain.action_space
+    assert normalized.action_space.low.tolist() == [-1.0] * 12
+    assert normalized.action_space.high.tolist() == [1.0] * 12
+    for plain_action, action in [
+        (space.low, -1.0),
+        (space.high, 1.0),
+        ((space.low + space.high) / 2, 0.0),
+    ]:
+        a, _ = plain.reset(seed=3)
+        b, _ = normalized.reset(seed=3)
+        a, *_ = plain.step(plain_action)
+        b, *_ = normalized.step(np.full(12, action))
+        np.testing.assert_allclose(a, b, rtol=1e-6, atol=1e-6)
+    plain.close()
+    normalized.close()
+
+
 def test_stable_baselines3_accepts_the_single_robot_env_and_trains_on_it():
     checker = pytest.importorskip("stable_baselines3.common.env_checker")
     from stable_baselines3 import PPO
 
-    env = gym.make("mademos/quadruped_flat-v0")
-    with pytest.warns(UserWarning, match="symmetric and normalized Box action space"):
+    env = gym.make("mademos/quadruped_flat-v0", normalize_actions=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # SB3's checker warns of nothing
         checker.check_env(env.unwrapped)
     model = PPO("MlpPolicy", env, n_steps=32, batch_size=32, n_epochs=1, device="cpu")
     model.learn(total_timesteps=64)

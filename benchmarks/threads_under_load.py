@@ -1,0 +1,93 @@
+"""Training speed beside other work (issue 34): seconds per iteration of a training run with
+each thread setting, alone and beside one or two processes that spin on a core each.
+
+    python benchmarks/threads_under_load.py [--env humanoid_terrain] [--robots 512,16]
+        [--iterations 6] [--loads 0,1,2]
+
+Each measurement is its own `mademos train` process (OMP_WAIT_POLICY is read once, when
+torch loads), started after the spinning processes; the figure is the median of collect_s +
+update_s over its iterations after the first two (compiling, warm-up). Settings:
+
+- `today`: torch's default threads with OpenMP's default (spinning) wait, mademos before
+  issue 34;
+- `passive`: torch's default threads, OMP_WAIT_POLICY=PASSIVE (mademos' default since);
+- `1 thread`: `runner.torch_threads=1`, OpenMP's default wait.
+
+Prints a markdown table per robot count. Keep the machine otherwise idle.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+SPIN = "while True: pass"
+# libgomp's default, the variable unset, spins 300,000 times before sleeping; mademos now sets
+# PASSIVE unless the variable is set, so the default is spelled out
+SPINNING = {"OMP_WAIT_POLICY": "ACTIVE", "GOMP_SPINCOUNT": "300000"}
+SETTINGS = {
+    "today": (SPINNING, []),
+    "passive": ({"OMP_WAIT_POLICY": "PASSIVE"}, []),
+    "1 thread": (SPINNING, ["--set", "runner.torch_threads=1"]),
+}
+
+
+def iteration_seconds(env: str, robots: int, iterations: int, setting: str) -> dict:
+    """Median collect, update and whole-iteration seconds of one fresh training process."""
+    variables, flags = SETTINGS[setting]
+    environment = {**os.environ, **variables}
+    with tempfile.TemporaryDirectory() as folder:
+        run = Path(folder) / "run"
+        steps = robots * 24 * (iterations + 2)
+        command = [sys.executable, "-m", "mademos", "train", "--env", env]
+        command += ["--num-envs", str(robots), "--steps", str(steps), "--run-dir", str(run)]
+        command += ["--set", "runner.progress=false", *flags]
+        subprocess.run(command, env=environment, check=True, capture_output=True)
+        with (run / "metrics.csv").open() as f:
+            rows = list(csv.DictReader(f))[2:]
+    collect = [float(r["collect_s"]) for r in rows]
+    update = [float(r["update_s"]) for r in rows]
+    return {
+        "collect": statistics.median(collect),
+        "update": statistics.median(update),
+        "iteration": statistics.median(c + u for c, u in zip(collect, update, strict=True)),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--env", default="humanoid_terrain")
+    parser.add_argument("--robots", default="512,16")
+    parser.add_argument("--iterations", type=int, default=6)
+    parser.add_argument("--loads", default="0,1,2")
+    args = parser.parse_args()
+    for robots in map(int, args.robots.split(",")):
+        print(f"\n{args.env}, {robots} robots: s per iteration (collect + update), median")
+        print("\n| busy processes beside it | " + " | ".join(SETTINGS) + " | passive / best |")
+        print("|---|" + "---|" * (len(SETTINGS) + 1))
+        for load in map(int, args.loads.split(",")):
+            hogs = [subprocess.Popen([sys.executable, "-c", SPIN]) for _ in range(load)]
+            try:
+                measured = {
+                    s: iteration_seconds(args.env, robots, args.iterations, s) for s in SETTINGS
+                }
+            finally:
+                for hog in hogs:
+                    hog.kill()
+            cells = [
+                f"{m['iteration']:.2f} ({m['collect']:.2f} + {m['update']:.2f})"
+                for m in measured.values()
+            ]
+            best = min(m["iteration"] for m in measured.values())
+            ratio = best / measured["passive"]["iteration"]
+            print(f"| {load} | " + " | ".join(cells) + f" | {ratio:.2f}x |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
