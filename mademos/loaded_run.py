@@ -15,6 +15,7 @@ from typing import Any, Literal
 import numpy as np
 import torch
 
+from mademos import pretrained
 from mademos.algos.decoupling import independent_subsets, subset_names
 from mademos.algos.ppo import ActorCritic
 from mademos.algos.registry import algorithm
@@ -218,10 +219,11 @@ def load_run(run_dir: str | Path, checkpoint: str = "last") -> LoadedRun:
     """Loads a run directory: its config, an env factory and a deterministic policy.
 
     Args:
-        run_dir: the directory `mademos train` wrote.
+        run_dir: the directory `mademos train` wrote, or `pretrained:NAME` (a shipped policy,
+            `mademos.pretrained`).
         checkpoint: `last`, an iteration number, or a checkpoint file name.
     """
-    files = RunDir(run_dir)
+    files = RunDir(pretrained.run_dir(run_dir))
     files.require("load")
     path = files.checkpoint(checkpoint)
     payload = checkpoints.load(path)

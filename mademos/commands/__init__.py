@@ -3,6 +3,7 @@
 `mademos --help` lists them in."""
 
 COMMANDS = (
+    "play",
     "envs",
     "branches",
     "train",

@@ -35,6 +35,27 @@ def print_result(args: argparse.Namespace, result: Any, as_text: Callable[[Any],
     print(json.dumps(result, indent=2) if args.json else as_text(result))
 
 
+RUN_HELP = "a run directory (what mademos train wrote), or pretrained:NAME (a shipped policy)"
+
+
+def run_path(text: str) -> str:
+    """argparse type: a run directory, or `pretrained:NAME` as its copy in the cache."""
+    from mademos import pretrained
+
+    try:
+        return str(pretrained.run_dir(text))
+    except MademosError as err:
+        raise argparse.ArgumentTypeError(str(err)) from None
+
+
+def add_run_argument(parser: argparse.ArgumentParser, several: bool = False) -> None:
+    """The positional run (`run_dir`), or with `several` the runs (`runs`)."""
+    if several:
+        parser.add_argument("runs", nargs="+", type=run_path, help=f"one or more: {RUN_HELP}")
+    else:
+        parser.add_argument("run_dir", type=run_path, help=RUN_HELP)
+
+
 def add_set_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--set",

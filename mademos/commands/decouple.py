@@ -15,7 +15,7 @@ def add(commands: argparse._SubParsersAction) -> None:
         formatter_class=arguments.DefaultsShown,
         help="cut a demos run's weak connections; find its independent subsets",
     )
-    decoupling.add_argument("run_dir", help="a run directory (what mademos train wrote)")
+    arguments.add_run_argument(decoupling)
     decoupling.add_argument(
         "--eta",
         type=float,

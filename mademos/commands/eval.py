@@ -15,7 +15,7 @@ def add(commands: argparse._SubParsersAction) -> None:
         formatter_class=arguments.DefaultsShown,
         help="evaluate a run's deterministic policy (velocity, upright, return)",
     )
-    evaluation.add_argument("run_dir", help="a run directory (what mademos train wrote)")
+    arguments.add_run_argument(evaluation)
     arguments.add_checkpoint_argument(evaluation)
     evaluation.add_argument(
         "--num-envs",

@@ -14,7 +14,7 @@ def add(commands: argparse._SubParsersAction) -> None:
         help="a run's policy as torch.export, ONNX or TorchScript (RUN/export/policy-last.pt2 "
         "and one per branch)",
     )
-    exporting.add_argument("run_dir", help="a run directory (what mademos train wrote)")
+    arguments.add_run_argument(exporting)
     arguments.add_checkpoint_argument(exporting)
     exporting.add_argument(
         "--format",

@@ -14,7 +14,7 @@ def add(commands: argparse._SubParsersAction) -> None:
         formatter_class=arguments.DefaultsShown,
         help="a video of a run's policy, one camera per robot (GIF, or mp4 with imageio[ffmpeg])",
     )
-    rendering.add_argument("run_dir", help="a run directory (what mademos train wrote)")
+    arguments.add_run_argument(rendering)
     rendering.add_argument("--out", required=True, help="FILE.gif or FILE.mp4")
     arguments.add_checkpoint_argument(rendering)
     rendering.add_argument("--seconds", type=float, default=10.0, help="length of the video")

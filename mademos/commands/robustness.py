@@ -16,7 +16,7 @@ def add(commands: argparse._SubParsersAction) -> None:
         formatter_class=arguments.DefaultsShown,
         help="sweep a broken motor's level over runs of one env (CSV and plot)",
     )
-    robustness.add_argument("runs", nargs="+", help="run directories of one env")
+    arguments.add_run_argument(robustness, several=True)
     arguments.add_malfunction_arguments(robustness, sweep=True)
     # Python < 3.13 takes `--levels -0.4,0,0.4` for an option, as the list is no plain number
     robustness._negative_number_matcher = re.compile(r"^-\.?\d")

@@ -38,7 +38,9 @@ def add(commands: argparse._SubParsersAction) -> None:
     train.add_argument(
         "--init-from",
         metavar="RUN_DIR",
-        help="start from this run's policy (same algorithm and robot), e.g. on a task env",
+        type=arguments.run_path,
+        help="start from this run's policy (same algorithm and robot; a run directory or "
+        "pretrained:NAME), e.g. on a task env",
     )
     train.add_argument(
         "--init-checkpoint",

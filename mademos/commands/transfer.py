@@ -14,7 +14,7 @@ def add(commands: argparse._SubParsersAction) -> None:
         formatter_class=arguments.DefaultsShown,
         help="a run's branches walk while a task's controller holds an object (move box, ...)",
     )
-    transferring.add_argument("run_dir", help="a run directory (what mademos train wrote)")
+    arguments.add_run_argument(transferring)
     transferring.add_argument(
         "--task",
         required=True,

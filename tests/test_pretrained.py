@@ -1,0 +1,64 @@
+"""Shipped policies: `pretrained:NAME` loads like a run, commands take it, writing commands work
+on a copy in the cache, and a bad name says what ships."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from mademos import MademosError, pretrained
+from mademos.cli import main
+from mademos.loaded_run import load_run
+from mademos.workflows.shipping import ship
+
+
+@pytest.fixture
+def shipped(finished_run, tmp_path, monkeypatch):
+    """A policy shipped from the demos fixture run into a package folder of the test's own."""
+    folder = tmp_path / "package"
+    monkeypatch.setattr(pretrained, "FOLDER", folder)
+    monkeypatch.setenv("MADEMOS_CACHE", str(tmp_path / "cache"))
+    record = ship(finished_run("demos"), "tiny", into=folder, command="mademos train ...")
+    return folder / "tiny", record
+
+
+def test_a_shipped_policy_acts_as_its_run_within_the_tolerance(shipped, finished_run):
+    folder, record = shipped
+    assert record["storage"] == "float16" and record["max_action_difference"] <= 1e-3
+    assert json.loads((folder / "made.json").read_text())["command"] == "mademos train ..."
+    source = finished_run("demos")
+    shipped_size = (folder / "checkpoints" / "last.pt").stat().st_size
+    assert shipped_size < (source / "checkpoints" / "last.pt").stat().st_size / 4
+    original, loaded = load_run(source), load_run("pretrained:tiny")
+    assert loaded.checkpoint == original.checkpoint
+    env = original.make_env(8, view="robots")
+    obs, _ = env.reset(seed=5)
+    env.close()
+    np.testing.assert_allclose(loaded.policy(obs), original.policy(obs), atol=1e-3)
+    assert pretrained.names() == ["tiny"]
+
+
+def test_commands_take_it_and_a_bad_name_lists_what_ships(shipped, capsys):
+    assert main(["eval", "pretrained:tiny", "--num-envs", "2", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["algo"] == "demos"
+    with pytest.raises(SystemExit) as exited:  # argparse's own error, as for any bad argument
+        main(["eval", "pretrained:nope"])
+    assert exited.value.code == 2
+    err = capsys.readouterr().err
+    assert "pretrained:nope: no such pretrained policy; shipped: pretrained:tiny" in err
+    with pytest.raises(MademosError, match="shipped: pretrained:tiny"):
+        load_run("pretrained:nope")
+
+
+def test_decoupling_writes_into_the_cached_copy_not_the_package(shipped, tmp_path):
+    folder, _ = shipped
+    assert main(["decouple", "pretrained:tiny", "--num-envs", "2", "--steps", "3"]) == 0
+    assert not (folder / "checkpoints" / "decoupled.pt").exists()
+    copy = pretrained.run_dir("pretrained:tiny")
+    assert (
+        copy.is_relative_to(tmp_path / "cache")
+        and (copy / "checkpoints" / "decoupled.pt").is_file()
+    )
+    assert load_run("pretrained:tiny", "decoupled").decoupling is not None
