@@ -99,6 +99,25 @@ def exclusive(seconds: dict[str, float]) -> dict[str, float]:
     }
 
 
+def reference_gflops() -> float:
+    """One thread's float32 matrix product rate now: this machine's speed swings by about 2x
+    over minutes (other tenants of its host), so a profile states the phase it ran in."""
+    import torch
+
+    a, b = torch.randn(3072, 512), torch.randn(512, 512)
+    previous = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        for _ in range(3):
+            a @ b
+        start = time.perf_counter()
+        for _ in range(30):
+            a @ b
+        return 30 * 2 * 3072 * 512 * 512 / (time.perf_counter() - start) / 1e9
+    finally:
+        torch.set_num_threads(previous)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--algo", default="demos")
@@ -112,6 +131,7 @@ def main() -> None:
         flags={"runner.progress": False},
         assignments=dict(parse_assignment(text) for text in args.set),
     )
+    before = reference_gflops()
     with tempfile.TemporaryDirectory() as run_dir:
         trainer = Trainer(config, Path(run_dir) / "run")
         try:
@@ -121,6 +141,7 @@ def main() -> None:
             rows = [trainer.run_iteration() for _ in range(args.iterations)]
         finally:
             trainer.close()
+    after = reference_gflops()
     n = args.iterations
     stages = exclusive(clock.seconds)
     total = clock.seconds["iteration"]
@@ -138,6 +159,7 @@ def main() -> None:
         f"\nmetrics.csv: collect {collect:.3f} s, update {update:.3f} s per iteration "
         f"(the clocks add {total / n - collect - update:+.3f} s)"
     )
+    print(f"one thread's float32 matrix products: {before:.0f} GFLOP/s before, {after:.0f} after")
 
 
 if __name__ == "__main__":

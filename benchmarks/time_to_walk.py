@@ -5,9 +5,13 @@ Each checkpoint: the deterministic policy, 64 robots, one 20 s episode, seed 1, 
 curriculum's starting rows, and again all on row 9 (the hardest). A checkpoint walks when,
 on the starting rows, its forward velocity is at least 90% of the target and at least 63 of
 the 64 robots stay up. Training minutes are the collect and update seconds of metrics.csv
-summed to the checkpoint's iteration (the run's own time, whatever else shared the cores).
+summed to the checkpoint's iteration (the run's own time, whatever else shared the cores); an
+iteration that took more than `PAUSED` times the run's median (a stopped process, a suspended
+machine) is counted at the median.
 
-    python benchmarks/time_to_walk.py RUN [RUN ...] [--out FIG.png] [--json FILE]
+    python benchmarks/time_to_walk.py RUN [RUN ...] [--every K] [--out FIG.png] [--json FILE]
+
+`--every K` evaluates every K-th saved checkpoint (and the last).
 
 Prints a markdown table, one row per run, and draws the evaluated velocity and upright
 fraction of every checkpoint against training minutes, one line per run.
@@ -31,28 +35,36 @@ from mademos.workflows.evaluation import evaluate
 
 ROBOTS, SEED, HARDEST_ROW = 64, 1, 9
 WALKS_VELOCITY, WALKS_UPRIGHT = 0.9, 63 / 64
+PAUSED = 10.0
+STRICT_VELOCITY = 0.95  # issue 32's bar for the main job's final policy
 
 
 def training_minutes(run: Path) -> dict[int, float]:
-    """iteration -> training minutes (collect + update) up to and including it."""
+    """iteration -> training minutes (collect + update) up to and including it, a paused
+    iteration counted at the run's median."""
     with (run / "metrics.csv").open() as f:
         rows = list(csv.DictReader(f))
-    total, minutes = 0.0, {0: 0.0}
-    for row in rows:
-        total += float(row["collect_s"]) + float(row["update_s"])
-        minutes[int(row["iteration"])] = total / 60
+    seconds = np.array([float(r["collect_s"]) + float(r["update_s"]) for r in rows])
+    median = float(np.median(seconds))
+    seconds = np.where(seconds > PAUSED * median, median, seconds)
+    minutes = {0: 0.0}
+    minutes.update(
+        {int(r["iteration"]): t / 60 for r, t in zip(rows, np.cumsum(seconds), strict=True)}
+    )
     return minutes
 
 
-def checkpoints(run: Path) -> list[int]:
-    return sorted(int(p.stem.split("_")[1]) for p in (run / "checkpoints").glob("iter_*.pt"))
+def checkpoints(run: Path, every: int = 1) -> list[int]:
+    saved = sorted(int(p.stem.split("_")[1]) for p in (run / "checkpoints").glob("iter_*.pt"))
+    chosen = saved[::every]
+    return chosen if chosen[-1] == saved[-1] else [*chosen, saved[-1]]
 
 
-def evaluate_run(run: Path) -> list[dict]:
+def evaluate_run(run: Path, every: int = 1) -> list[dict]:
     """One row per checkpoint: iteration, env steps, minutes and both evaluations."""
     minutes = training_minutes(run)
     rows = []
-    for iteration in checkpoints(run):
+    for iteration in checkpoints(run, every):
         loaded = load_run(run, str(iteration))
         start = evaluate(loaded, ROBOTS, seed=SEED)
         hardest = evaluate(loaded, ROBOTS, seed=SEED, terrain_level=HARDEST_ROW)
@@ -71,9 +83,9 @@ def evaluate_run(run: Path) -> list[dict]:
     return rows
 
 
-def first_walking(rows: list[dict]) -> dict | None:
+def first_walking(rows: list[dict], velocity: float = WALKS_VELOCITY) -> dict | None:
     for row in rows:
-        if row["velocity"] >= WALKS_VELOCITY and row["upright"] >= WALKS_UPRIGHT:
+        if row["velocity"] >= velocity and row["upright"] >= WALKS_UPRIGHT:
             return row
     return None
 
@@ -83,21 +95,27 @@ def main() -> None:
     parser.add_argument("runs", nargs="+", type=Path)
     parser.add_argument("--out", type=Path, help="the figure")
     parser.add_argument("--json", type=Path, help="every checkpoint's evaluation")
+    parser.add_argument("--every", type=int, default=1, help="every K-th checkpoint")
     args = parser.parse_args()
-    results = {str(run): evaluate_run(run) for run in args.runs}
+    results = {str(run): evaluate_run(run, args.every) for run in args.runs}
     if args.json is not None:
         args.json.write_text(json.dumps(results, indent=2))
-    print("\n| run | first walking checkpoint | env steps | training minutes | row 9 |")
-    print("|---|---|---|---|---|")
+    print("\n| run | walks (>= 90%) at | env steps | training minutes | row 9 there | >= 95% at |")
+    print("|---|---|---|---|---|---|")
     for run, rows in results.items():
-        walking = first_walking(rows)
+        walking, strict = first_walking(rows), first_walking(rows, STRICT_VELOCITY)
+        at95 = (
+            "-"
+            if strict is None
+            else f"{strict['env_steps'] / 1e6:.1f}M, {strict['minutes']:.1f} min"
+        )
         if walking is None:
-            print(f"| {Path(run).name} | none of {len(rows)} | - | - | - |")
+            print(f"| {Path(run).name} | none of {len(rows)} | - | - | - | {at95} |")
             continue
         row9 = f"{walking['row9_velocity']:.0%} of target, {walking['row9_upright']:.0%} up"
         print(
             f"| {Path(run).name} | iteration {walking['iteration']} | "
-            f"{walking['env_steps'] / 1e6:.1f}M | {walking['minutes']:.1f} | {row9} |"
+            f"{walking['env_steps'] / 1e6:.1f}M | {walking['minutes']:.1f} | {row9} | {at95} |"
         )
     figure, (speed, up) = plt.subplots(1, 2, figsize=(11, 4))
     for run, rows in results.items():

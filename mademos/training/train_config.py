@@ -48,7 +48,9 @@ class RunnerConfig:
             when no account is configured) and `tensorboard`, separated by commas.
         project: the wandb project (default: WANDB_PROJECT, else `mademos`).
         device: `auto` (GPU when present), `cpu` or `cuda`.
-        torch_threads: CPU threads for the networks (0: leave torch's default).
+        torch_threads: CPU threads for the networks (0: automatic: one for minibatches of
+            fewer than `SMALL_MINIBATCH` samples, else torch's default; see
+            `small_batch_threads`).
         rollout_threads: CPU threads for the networks while collecting (0: as
             `torch_threads`). One step of a few hundred robots is too small to share between
             threads, and on a small CPU a second torch thread waiting for work holds a core
@@ -94,6 +96,18 @@ class RunnerConfig:
             raise ValueError(f"device must be auto, cpu or cuda, got '{self.device}'")
         if self.precision not in PRECISIONS:
             raise ValueError(f"precision must be one of {PRECISIONS}, got '{self.precision}'")
+
+
+# samples per minibatch below which one torch thread is as fast as several alone and far
+# faster beside other work (docs/BENCHMARKS.md, "torch's threads beside other work")
+SMALL_MINIBATCH = 1024
+
+
+def small_batch_threads(config: TrainConfig) -> int:
+    """`runner.torch_threads: 0`'s choice: 1 for a small minibatch, else 0 (torch's default)."""
+    ppo = config.ppo
+    minibatch = ppo.steps_per_env * config.runner.num_envs // ppo.minibatches
+    return 1 if minibatch < SMALL_MINIBATCH else 0
 
 
 @dataclass

@@ -42,7 +42,12 @@ from mademos.training.progress_line import EpisodeLine, SlowUpdates
 from mademos.training.run_dir import RunDir
 from mademos.training.run_env import run_env
 from mademos.training.stop_signals import StopRequest
-from mademos.training.train_config import COMPILE_MIN_ITERATIONS, RunRecord, TrainConfig
+from mademos.training.train_config import (
+    COMPILE_MIN_ITERATIONS,
+    RunRecord,
+    TrainConfig,
+    small_batch_threads,
+)
 
 
 def pick_device(name: str) -> torch.device:
@@ -86,8 +91,9 @@ class Trainer:
         # several processes on a machine each take their share of its cores (not recorded:
         # the run resumes on any machine)
         share = self.group.threads() if self.group.parallel else 0
-        if r.torch_threads or share:
-            torch.set_num_threads(r.torch_threads or share)
+        threads = r.torch_threads or share or small_batch_threads(config)
+        if threads:
+            torch.set_num_threads(threads)
         torch.manual_seed(r.seed)
         self.seed = r.seed + self.group.rank
         self.algorithm = algorithm(config.algo)
