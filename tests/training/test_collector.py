@@ -95,8 +95,8 @@ def test_demos_connections_are_those_of_the_collecting_policy_on_the_rollout(tmp
 
 def test_collection_runs_the_networks_on_rollout_threads(tmp_path, monkeypatch):
     previous = torch.get_num_threads()
-    torch.set_num_threads(2)
-    trainer = make_trainer(tmp_path / "run", "demos")
+    # two for the networks (a 16-robot run would take one by itself), one while collecting
+    trainer = make_trainer(tmp_path / "run", "demos", **{"runner.torch_threads": 2})
     counts = []
     step = trainer.env.step
 
