@@ -10,6 +10,7 @@ iteration that took more than `PAUSED` times the run's median (a stopped process
 machine) is counted at the median.
 
     python benchmarks/time_to_walk.py RUN [RUN ...] [--every K] [--out FIG.png] [--json FILE]
+    python benchmarks/time_to_walk.py --from-json FILE [--out FIG.png]   # redraw only
 
 `--every K` evaluates every K-th saved checkpoint (and the last).
 
@@ -92,12 +93,16 @@ def first_walking(rows: list[dict], velocity: float = WALKS_VELOCITY) -> dict | 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("runs", nargs="+", type=Path)
+    parser.add_argument("runs", nargs="*", type=Path)
     parser.add_argument("--out", type=Path, help="the figure")
     parser.add_argument("--json", type=Path, help="every checkpoint's evaluation")
     parser.add_argument("--every", type=int, default=1, help="every K-th checkpoint")
+    parser.add_argument("--from-json", type=Path, help="a --json file of an earlier call")
     args = parser.parse_args()
-    results = {str(run): evaluate_run(run, args.every) for run in args.runs}
+    if args.from_json is not None:  # redraw and retabulate without evaluating again
+        results = json.loads(args.from_json.read_text())
+    else:
+        results = {str(run): evaluate_run(run, args.every) for run in args.runs}
     if args.json is not None:
         args.json.write_text(json.dumps(results, indent=2))
     print("\n| run | walks (>= 90%) at | env steps | training minutes | row 9 there | >= 95% at |")
@@ -117,21 +122,29 @@ def main() -> None:
             f"| {Path(run).name} | iteration {walking['iteration']} | "
             f"{walking['env_steps'] / 1e6:.1f}M | {walking['minutes']:.1f} | {row9} | {at95} |"
         )
-    figure, (speed, up) = plt.subplots(1, 2, figsize=(11, 4))
+    draw(results, args.out)
+
+
+def draw(results: dict[str, list[dict]], out: Path | None) -> None:
+    """Velocity and upright fraction of every checkpoint against training minutes (top) and
+    env steps (bottom; the machine-independent axis), one line per run."""
+    figure, axes = plt.subplots(2, 2, figsize=(11, 7.5))
     for run, rows in results.items():
-        minutes = np.array([r["minutes"] for r in rows])
-        speed.plot(minutes, [r["velocity"] for r in rows], marker="o", label=Path(run).name)
-        up.plot(minutes, [r["upright"] for r in rows], marker="o", label=Path(run).name)
-    speed.axhline(WALKS_VELOCITY, color="black", linestyle="--", linewidth=1)
-    up.axhline(WALKS_UPRIGHT, color="black", linestyle="--", linewidth=1)
-    speed.set_ylabel("forward velocity / target (starting rows)")
-    up.set_ylabel("upright for 20 s (starting rows)")
-    for axes in (speed, up):
-        axes.set_xlabel("training minutes")
-        axes.legend(fontsize=8)
+        for row_axes, x in zip(axes, ("minutes", "env_steps"), strict=True):
+            xs = np.array([r[x] for r in rows]) / (1e6 if x == "env_steps" else 1)
+            row_axes[0].plot(xs, [r["velocity"] for r in rows], marker="o", label=Path(run).name)
+            row_axes[1].plot(xs, [r["upright"] for r in rows], marker="o", label=Path(run).name)
+    for row_axes, label in zip(axes, ("training minutes", "env steps [M]"), strict=True):
+        row_axes[0].axhline(WALKS_VELOCITY, color="black", linestyle="--", linewidth=1)
+        row_axes[1].axhline(WALKS_UPRIGHT, color="black", linestyle="--", linewidth=1)
+        row_axes[0].set_ylabel("forward velocity / target (starting rows)")
+        row_axes[1].set_ylabel("upright for 20 s (starting rows)")
+        for panel in row_axes:
+            panel.set_xlabel(label)
+            panel.legend(fontsize=8)
     figure.tight_layout()
-    if args.out is not None:
-        figure.savefig(args.out, dpi=120)
+    if out is not None:
+        figure.savefig(out, dpi=110)
 
 
 if __name__ == "__main__":
