@@ -34,6 +34,10 @@ class RobotCamera:
         camera.trackbodyid = 1
         camera.distance, camera.azimuth, camera.elevation = 2.0, 135.0, -20.0
         self._renderer.update_scene(data, camera)
+        # headless frames come from Mesa's software rasterizer, where shadows and reflections
+        # take two thirds of a frame on the terrain's heightfield (0.75 s -> 0.22 s a frame)
+        for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION):
+            self._renderer.scene.flags[flag] = False
         return self._renderer.render()
 
     def __getstate__(self) -> dict:

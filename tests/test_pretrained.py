@@ -26,7 +26,7 @@ def shipped(finished_run, tmp_path, monkeypatch):
 
 def test_a_shipped_policy_acts_as_its_run_within_the_tolerance(shipped, finished_run):
     folder, record = shipped
-    assert record["storage"] == "float16" and record["max_action_difference"] <= 1e-3
+    assert record["storage"] == "float16" and record["float16_max_action_difference"] <= 1e-3
     assert json.loads((folder / "made.json").read_text())["command"] == "mademos train ..."
     source = finished_run("demos")
     shipped_size = (folder / "checkpoints" / "last.pt").stat().st_size
@@ -62,3 +62,24 @@ def test_decoupling_writes_into_the_cached_copy_not_the_package(shipped, tmp_pat
         and (copy / "checkpoints" / "decoupled.pt").is_file()
     )
     assert load_run("pretrained:tiny", "decoupled").decoupling is not None
+
+
+def test_the_shipped_humanoid_walks_as_its_record_says():
+    assert "humanoid_terrain" in pretrained.names()
+    record = pretrained.made("pretrained:humanoid_terrain")
+    assert record["env_steps"] > 0 and record["command"].startswith("mademos train")
+    from mademos.workflows.evaluation import evaluate
+
+    run = load_run("pretrained:humanoid_terrain")
+    measured = evaluate(run, num_envs=16, seconds=10.0)
+    assert measured["forward_velocity"] >= 0.9 * measured["target_velocity"]
+    assert measured["survival_rate"] >= 15 / 16
+
+
+def test_play_writes_the_shipped_humanoid_headless(tmp_path, monkeypatch, capsys):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.setenv("MADEMOS_CACHE", str(tmp_path / "cache"))
+    out = tmp_path / "walk.mp4"
+    assert main(["play", "humanoid_terrain", "--out", str(out), "--seconds", "0.5"]) == 0
+    assert out.stat().st_size > 0 and str(out) in capsys.readouterr().out

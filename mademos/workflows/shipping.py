@@ -33,7 +33,8 @@ def ship(
 ) -> dict[str, Any]:
     """Writes `into/name/` from the run `source`'s `checkpoint`; `made` (the training command,
     its cost, ...) goes into made.json with the source, the steps, the storage type and the
-    largest action difference it causes. Returns made.json's content."""
+    largest action difference float16 storage causes (stored in float32 above the tolerance).
+    Returns made.json's content."""
     run = load_run(source, checkpoint)
     observations = visited_observations(run)
     exact = run.policy(observations)
@@ -58,7 +59,7 @@ def ship(
         "checkpoint": checkpoint,
         **run.checkpoint,
         "storage": "float16" if kept is half else "float32",
-        "max_action_difference": difference if kept is half else 0.0,
+        "float16_max_action_difference": difference,
         **made,
     }
     (files.path / MADE).write_text(json.dumps(record, indent=2) + "\n")
