@@ -10,7 +10,8 @@ update_s over its iterations after the first two (compiling, warm-up). Settings:
 
 - `today`: torch's default threads with OpenMP's default (spinning) wait, mademos before
   issue 34;
-- `passive`: torch's default threads, OMP_WAIT_POLICY=PASSIVE (mademos' default since);
+- `short spin`: torch's default threads, spinning 20,000 times before sleeping;
+- `passive`: torch's default threads, OMP_WAIT_POLICY=PASSIVE;
 - `1 thread`: `runner.torch_threads=1`, OpenMP's default wait.
 
 Prints a markdown table per robot count. Keep the machine otherwise idle.
@@ -33,6 +34,7 @@ SPIN = "while True: pass"
 SPINNING = {"OMP_WAIT_POLICY": "ACTIVE", "GOMP_SPINCOUNT": "300000"}
 SETTINGS = {
     "today": (SPINNING, []),
+    "short spin": ({"OMP_WAIT_POLICY": "ACTIVE", "GOMP_SPINCOUNT": "20000"}, []),
     "passive": ({"OMP_WAIT_POLICY": "PASSIVE"}, []),
     "1 thread": (SPINNING, ["--set", "runner.torch_threads=1"]),
 }
@@ -69,8 +71,8 @@ def main() -> None:
     args = parser.parse_args()
     for robots in map(int, args.robots.split(",")):
         print(f"\n{args.env}, {robots} robots: s per iteration (collect + update), median")
-        print("\n| busy processes beside it | " + " | ".join(SETTINGS) + " | passive / best |")
-        print("|---|" + "---|" * (len(SETTINGS) + 1))
+        print("\n| busy processes beside it | " + " | ".join(SETTINGS) + " |")
+        print("|---|" + "---|" * len(SETTINGS))
         for load in map(int, args.loads.split(",")):
             hogs = [subprocess.Popen([sys.executable, "-c", SPIN]) for _ in range(load)]
             try:
@@ -84,9 +86,7 @@ def main() -> None:
                 f"{m['iteration']:.2f} ({m['collect']:.2f} + {m['update']:.2f})"
                 for m in measured.values()
             ]
-            best = min(m["iteration"] for m in measured.values())
-            ratio = best / measured["passive"]["iteration"]
-            print(f"| {load} | " + " | ".join(cells) + f" | {ratio:.2f}x |", flush=True)
+            print(f"| {load} | " + " | ".join(cells) + " |", flush=True)
 
 
 if __name__ == "__main__":

@@ -3,9 +3,9 @@
 By default an OpenMP thread that finishes its share spins for a while before sleeping. On a
 small CPU shared with other work that spinning takes the core another of torch's threads (or
 another process) needs, and every parallel region then waits for a time slice: measured here,
-a 16-robot training's update went from 0.3 s to 1-6 s beside one other busy process, with two
-torch threads (docs/BENCHMARKS.md, "torch's threads beside other work"). Waiting passively
-costs nothing measurable alone and keeps the speed under load.
+the main job's update took 10.2 s against 0.7 s alone beside two busy processes, and 2.3 s
+waiting passively (docs/BENCHMARKS.md, "torch's threads beside other work"). Passive waiting
+costs 6-22% of an iteration alone; the collapse it prevents is 3x.
 """
 
 from __future__ import annotations

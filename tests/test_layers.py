@@ -31,6 +31,8 @@ LAYERS = [
             "mademos.gl_backend",
             "mademos.env_names",
             "mademos.defaults",
+            "mademos.openmp_wait",
+            "mademos.pretrained",  # names to paths: what ships, and its copy in the cache
         ),
         ("mujoco", "torch"),
     ),
