@@ -238,3 +238,35 @@ def test_another_librarys_deprecation_is_not_shown_but_ours_is(monkeypatch, recw
     monkeypatch.setattr(envs, "run", run)
     assert main(["envs"]) == 0
     assert [str(w.message) for w in recwarn] == ["mademos.training.trainer is old"]
+
+
+def test_the_readmes_commands_show_no_warning(tmp_path, monkeypatch, recwarn, capsys):
+    """A small run through the README's commands, each through the CLI's own warning filters:
+    nothing they show is a warning (ours or another library's that the user cannot act on)."""
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    run = str(tmp_path / "run")
+    steps = ["--num-envs", "16", "--steps", "768"]
+    sweep = ["--levels", "0,0.2", "--num-envs", "4", "--out", str(tmp_path / "rob")]
+    commands = [
+        ["train", "--algo", "demos", "--env", "quadruped_flat", *steps, "--run-dir", run],
+        ["eval", run, "--num-envs", "4"],
+        ["decouple", run, "--num-envs", "4", "--steps", "10"],
+        ["eval", run, "--checkpoint", "decoupled", "--num-envs", "4"],
+        ["export", run, "--checkpoint", "decoupled"],
+        ["render", run, "--out", str(tmp_path / "walk.gif"), "--seconds", "0.2"],
+        ["play", run, "--out", str(tmp_path / "play.mp4"), "--seconds", "0.2"],
+        ["robustness", run, "--malfunction", "noise", "--branch", "FL_leg", *sweep],
+        ["plot", run, "--out", str(tmp_path / "curves.png")],
+    ]
+    try:
+        import onnxscript  # noqa: F401
+    except ImportError:  # the [interop] extra's; CI has it
+        pass
+    else:
+        commands.append(["export", run, "--format", "onnx", "--out", str(tmp_path / "onnx")])
+    for command in commands:
+        assert main(command) == 0, command
+        shown = [f"{w.filename}:{w.lineno}: {w.message}" for w in recwarn]
+        assert shown == [], (command, shown)
+    capsys.readouterr()
