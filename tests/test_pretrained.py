@@ -7,6 +7,7 @@ import json
 
 import numpy as np
 import pytest
+import torch
 
 from mademos import MademosError, pretrained
 from mademos.cli import main
@@ -38,6 +39,17 @@ def test_a_shipped_policy_acts_as_its_run_within_the_tolerance(shipped, finished
     env.close()
     np.testing.assert_allclose(loaded.policy(obs), original.policy(obs), atol=1e-3)
     assert pretrained.names() == ["tiny"]
+
+
+def test_above_the_tolerance_the_run_ships_exactly_in_float32(finished_run, tmp_path, monkeypatch):
+    monkeypatch.setattr("mademos.workflows.shipping.ACTION_TOLERANCE", 0.0)
+    record = ship(finished_run("ppo"), "exact", into=tmp_path)
+    assert record["storage"] == "float32" and record["float16_max_action_difference"] > 0
+    original = load_run(finished_run("ppo")).actor_critic.state_dict()
+    monkeypatch.setattr(pretrained, "FOLDER", tmp_path)
+    monkeypatch.setenv("MADEMOS_CACHE", str(tmp_path / "cache"))
+    shipped = load_run("pretrained:exact").actor_critic.state_dict()
+    assert all(torch.equal(original[k], shipped[k]) for k in original)
 
 
 def test_commands_take_it_and_a_bad_name_lists_what_ships(shipped, capsys):

@@ -38,8 +38,10 @@ def ship(
     run = load_run(source, checkpoint)
     observations = visited_observations(run)
     exact = run.policy(observations)
-    state = run.actor_critic.state_dict()
-    half = {k: v.half() if v.is_floating_point() else v for k, v in state.items()}
+    # copies: load_state_dict below writes into the very tensors state_dict() returns
+    state = {k: v.clone() for k, v in run.actor_critic.state_dict().items()}
+    # float64 entries (the normalizers' counts, which overflow float16) stay as they are
+    half = {k: v.half() if v.dtype == torch.float32 else v for k, v in state.items()}
     run.actor_critic.load_state_dict(half)  # float32 parameters, float16 values
     difference = float(np.abs(run.policy(observations) - exact).max())
     kept = half if difference <= ACTION_TOLERANCE else state
