@@ -12,7 +12,7 @@ def add(commands: argparse._SubParsersAction) -> None:
     rendering = commands.add_parser(
         "render",
         formatter_class=arguments.DefaultsShown,
-        help="a video of a run's policy, one camera per robot (GIF, or mp4 with imageio[ffmpeg])",
+        help="a video of a run's policy, one camera per robot (GIF or mp4)",
     )
     arguments.add_run_argument(rendering)
     rendering.add_argument("--out", required=True, help="FILE.gif or FILE.mp4")

@@ -101,13 +101,8 @@ def play_target(target: str) -> str:
 
 
 def default_video(target: str) -> Path:
-    """Where a headless play writes: NAME.mp4 in the working folder (a GIF without ffmpeg)."""
-    name = Path(target.removeprefix("pretrained:")).name or "play"
-    try:
-        import imageio_ffmpeg  # noqa: F401
-    except ImportError:
-        return Path(f"{name}.gif")
-    return Path(f"{name}.mp4")
+    """Where a headless play writes: NAME.mp4 in the working folder."""
+    return Path(f"{Path(target.removeprefix('pretrained:')).name or 'play'}.mp4")
 
 
 def play(

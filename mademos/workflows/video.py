@@ -2,8 +2,7 @@
 renderer with a camera that follows each robot (headless through EGL or OSMesa), on the
 checkered ground, with each robot's velocity and command written on it.
 
-GIFs are written with Pillow; mp4 needs imageio with its ffmpeg plugin (`pip install
-'imageio[ffmpeg]'`, part of the `[interop]` extra).
+GIFs are written with Pillow, mp4 with imageio's ffmpeg plugin (a dependency of mademos).
 """
 
 from __future__ import annotations
