@@ -7,7 +7,6 @@ robot's episode ends; call `reset` to start the next one.
 
 from __future__ import annotations
 
-import os
 from collections.abc import Mapping
 from typing import Any
 
@@ -20,6 +19,7 @@ from mademos.envs.registry import env_config, make
 from mademos.envs.rendering import RobotCamera
 from mademos.envs.step_info import final_observations, robot_info
 from mademos.errors import ConfigError
+from mademos.gl_backend import display_available
 
 
 class MademosParallelEnv(ParallelEnv):
@@ -47,11 +47,11 @@ class MademosParallelEnv(ParallelEnv):
             raise ConfigError(
                 f"render_mode must be None, 'human' or 'rgb_array', got '{render_mode}'"
             )
-        if render_mode == "human" and not has_display():
+        if render_mode == "human" and not display_available():
             raise ConfigError(
                 "render_mode='human' opens MuJoCo's viewer, which needs a display, and there "
-                "is none (DISPLAY and WAYLAND_DISPLAY are unset); use render_mode='rgb_array' "
-                "for frames, or `mademos render` for a video"
+                "is none (no Wayland session, and DISPLAY is unset or does not open); use "
+                "render_mode='rgb_array' for frames, or `mademos render` for a video"
             )
         self.batched = BatchedMultiAgentEnv(env, action_mode)
         self.render_mode = render_mode
@@ -138,10 +138,6 @@ class MademosParallelEnv(ParallelEnv):
     @property
     def unwrapped(self) -> MademosParallelEnv:
         return self
-
-
-def has_display() -> bool:
-    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
 def parallel_env(

@@ -9,6 +9,13 @@ RENDER_SIZE = (480, 640)  # height, width
 FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
 
+def follow_robot(camera: mujoco.MjvCamera) -> None:
+    """Points `camera` at the robot's base (body 1) from behind and above, following it."""
+    camera.type = mujoco.mjtCamera.mjCAMERA_TRACKING
+    camera.trackbodyid = 1
+    camera.distance, camera.azimuth, camera.elevation = 2.0, 135.0, -20.0
+
+
 class RobotCamera:
     """Renders robots of a model from their physics states (headless: EGL or OSMesa).
 
@@ -30,9 +37,7 @@ class RobotCamera:
         mujoco.mj_setState(self.model, data, state, FULL)
         mujoco.mj_forward(self.model, data)
         camera = mujoco.MjvCamera()
-        camera.type = mujoco.mjtCamera.mjCAMERA_TRACKING
-        camera.trackbodyid = 1
-        camera.distance, camera.azimuth, camera.elevation = 2.0, 135.0, -20.0
+        follow_robot(camera)
         self._renderer.update_scene(data, camera)
         # headless frames come from Mesa's software rasterizer, where shadows and reflections
         # take two thirds of a frame on the terrain's heightfield (0.75 s -> 0.22 s a frame)

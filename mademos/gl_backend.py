@@ -2,14 +2,16 @@
 
 MuJoCo reads `MUJOCO_GL` once, when first imported. A user's choice is never overridden; on a
 machine with a display MuJoCo's own default (GLFW) is kept; headless, EGL is preferred (Mesa
-ships it, GPU or not) and OSMesa is the fallback.
+ships it, GPU or not) and OSMesa is the fallback. A `DISPLAY` that does not open (a stale one
+after an ssh session, say) counts as headless: GLFW would end the process on it.
 """
 
 from __future__ import annotations
 
 import ctypes
 import os
-from collections.abc import MutableMapping
+import sys
+from collections.abc import Mapping, MutableMapping
 
 # backend name for MUJOCO_GL -> the shared libraries that provide it
 HEADLESS_BACKENDS = {
@@ -30,11 +32,38 @@ def loadable(names: tuple[str, ...]) -> bool:
     return False
 
 
+def x_display_opens(name: str) -> bool:
+    """Whether the X display `name` (a `DISPLAY` value) accepts a connection."""
+    try:
+        xlib = ctypes.CDLL("libX11.so.6")
+    except OSError:
+        return False
+    xlib.XOpenDisplay.argtypes, xlib.XOpenDisplay.restype = [ctypes.c_char_p], ctypes.c_void_p
+    xlib.XCloseDisplay.argtypes = [ctypes.c_void_p]
+    display = xlib.XOpenDisplay(name.encode())
+    if not display:
+        return False
+    xlib.XCloseDisplay(display)
+    return True
+
+
+def display_available(environ: Mapping[str, str] = os.environ) -> bool:
+    """Whether a window can open: on Linux a Wayland session or an X display that opens;
+    macOS and Windows always."""
+    if not sys.platform.startswith("linux"):
+        return True
+    if environ.get("WAYLAND_DISPLAY"):
+        return True
+    return bool(environ.get("DISPLAY")) and x_display_opens(environ["DISPLAY"])
+
+
 def choose_mujoco_gl(environ: MutableMapping[str, str] = os.environ) -> str | None:
     """Sets `MUJOCO_GL` in `environ` to the first headless backend that loads, unless it is set
-    already or there is a display. Returns the backend in force (None: MuJoCo's default)."""
-    if "MUJOCO_GL" in environ or environ.get("DISPLAY"):
-        return environ.get("MUJOCO_GL")
+    already or an X display opens. Returns the backend in force (None: MuJoCo's default)."""
+    if "MUJOCO_GL" in environ:
+        return environ["MUJOCO_GL"]
+    if environ.get("DISPLAY") and x_display_opens(environ["DISPLAY"]):
+        return None
     for backend, libraries in HEADLESS_BACKENDS.items():
         if loadable(libraries):
             environ["MUJOCO_GL"] = backend

@@ -7,11 +7,21 @@ import pytest
 from mademos import gl_backend
 
 
-def test_a_users_choice_and_a_display_are_left_alone():
+def test_a_users_choice_and_a_display_are_left_alone(monkeypatch):
     assert gl_backend.choose_mujoco_gl(env := {"MUJOCO_GL": "glfw"}) == "glfw"
     assert env == {"MUJOCO_GL": "glfw"}
+    monkeypatch.setattr(gl_backend, "x_display_opens", lambda name: name == ":0")
     assert gl_backend.choose_mujoco_gl(env := {"DISPLAY": ":0"}) is None
     assert env == {"DISPLAY": ":0"}
+
+
+def test_a_display_that_does_not_open_counts_as_headless():
+    assert not gl_backend.x_display_opens(":987")  # no X server there
+    env = {"DISPLAY": ":987"}
+    assert gl_backend.choose_mujoco_gl(env) in gl_backend.HEADLESS_BACKENDS
+    assert not gl_backend.display_available({"DISPLAY": ":987"})
+    assert not gl_backend.display_available({})
+    assert gl_backend.display_available({"WAYLAND_DISPLAY": "wayland-0"})
 
 
 @pytest.mark.parametrize(

@@ -9,8 +9,8 @@ stays where the keys put it (the env's own resampling is switched off).
 
 from __future__ import annotations
 
-import os
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -18,20 +18,15 @@ import numpy as np
 
 from mademos.defaults import EVAL_SEED
 from mademos.envs.commands import Commands
+from mademos.envs.rendering import follow_robot
 from mademos.envs.sim import FULL
 from mademos.errors import MademosError
+from mademos.gl_backend import display_available
 from mademos.loaded_run import LoadedRun, load_run
 
 # GLFW key codes (mujoco.viewer passes them to key_callback)
 UP, DOWN, RIGHT, LEFT = 265, 264, 262, 263
 STEPS_PER_RANGE = 10
-
-
-def has_display() -> bool:
-    """Whether a window can open: a display server on Linux; macOS and Windows always."""
-    if sys.platform.startswith("linux"):
-        return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
-    return True
 
 
 class Steering:
@@ -70,12 +65,19 @@ def watch(run: LoadedRun, seed: int = EVAL_SEED, seconds: float | None = None) -
     if steering is not None:
         robots.commands.interval = sys.maxsize  # the keys hold the command
     model, data = robots.model, mujoco.MjData(robots.model)
+    threads_before = set(threading.enumerate())
     try:
         obs, _ = env.reset(seed=seed)
         started = time.perf_counter()
         with mujoco.viewer.launch_passive(
-            model, data, key_callback=steering.key if steering else None
+            model,
+            data,
+            key_callback=steering.key if steering else None,
+            show_left_ui=False,
+            show_right_ui=False,
         ) as viewer:
+            with viewer.lock():
+                follow_robot(viewer.cam)
             while viewer.is_running() and (
                 seconds is None or time.perf_counter() - started < seconds
             ):
@@ -88,6 +90,10 @@ def watch(run: LoadedRun, seed: int = EVAL_SEED, seconds: float | None = None) -
                 viewer.sync()
                 time.sleep(max(0.0, robots.dt - (time.perf_counter() - tick)))
     finally:
+        # leaving the viewer only asks its render thread to stop; an interpreter that exits
+        # while that thread still draws crashes inside GLFW
+        for thread in set(threading.enumerate()) - threads_before:
+            thread.join(timeout=10.0)
         env.close()
 
 
@@ -117,7 +123,7 @@ def play(
     from mademos.workflows.video import render_run
 
     target = play_target(target)
-    if out is None and has_display():
+    if out is None and display_available():
         watch(load_run(target, checkpoint), seed, seconds)
         return None
     path = Path(out) if out is not None else default_video(target)
