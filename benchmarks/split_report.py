@@ -1,5 +1,5 @@
 """The tables of docs/RESULTS.md's "Why the humanoid's legs keep acting on its arms" from the
-JSON that `benchmarks/humanoid_split.sh` (or the same commands by hand) wrote into one
+JSON that `benchmarks/split.sh` (or the same commands by hand) wrote into one
 directory per run:
 
     python benchmarks/split_report.py SPLIT_DIR [SPLIT_DIR ...]
@@ -23,9 +23,8 @@ POLICIES = {
     "last-eval": "as trained",
     "eta-eval": "eta = 0.04 (the paper's rule)",
     "ablation-eval": "ablation criterion (< 1% each)",
-    "paper-eval": "the paper's subsets (all but leg <-> leg cut)",
+    "paper-eval": "the paper's subsets (made by hand)",
 }
-TASKS = ("humanoid_move_box", "humanoid_move_stick", "humanoid_hold_cup")
 
 
 def load(path: Path) -> dict | None:
@@ -87,8 +86,12 @@ def ablation(directory: Path) -> None:
 
 
 def transfers(directory: Path) -> None:
-    rows = [(task, load(directory / f"paper-{task}.json")) for task in TASKS]
-    if not any(row for _, row in rows):
+    rows = [
+        (path.stem.removeprefix("paper-"), load(path))
+        for path in sorted(directory.glob("paper-*.json"))
+        if path.name != "paper-eval.json"
+    ]
+    if not rows:
         return
     print("\n| task (paper's subsets) | velocity [m/s] | upright | object held |")
     print("|---|---|---|---|")
