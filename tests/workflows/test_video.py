@@ -19,8 +19,8 @@ def test_a_gif_has_the_frames_of_its_length_and_rate(finished_run, tmp_path, cap
     with Image.open(out) as gif:
         assert gif.n_frames == 10
         assert gif.size[0] > 100 and gif.size[1] > 100
-        frame = gif.convert("RGB")
-        assert len(set(frame.getdata())) > 10  # a picture, not a blank frame
+        frame = np.asarray(gif.convert("RGB")).reshape(-1, 3)
+        assert len(np.unique(frame, axis=0)) > 10  # a picture, not a blank frame
 
 
 def test_several_robots_are_tiled_and_captioned(finished_run, tmp_path):
@@ -48,8 +48,8 @@ def test_a_task_is_rendered_with_its_object_in_the_hands(finished_run, tmp_path)
     args = ["render", str(finished_run("demos", "humanoid_flat")), "--out", str(out)]
     assert main([*args, "--seconds", "0.1", "--task", "humanoid_move_box_flat"]) == 0
     with Image.open(out) as gif:
-        pixels = list(gif.convert("RGB").getdata())
-    blue = sum(b > r + 60 and b > g + 20 for r, g, b in pixels)  # the box's colour
+        r, g, b = np.asarray(gif.convert("RGB")).astype(int).transpose(2, 0, 1)
+    blue = ((b > r + 60) & (b > g + 20)).sum()  # the box's colour
     assert blue > 200
 
 
