@@ -42,11 +42,8 @@ def run_dir(target: str | Path) -> Path:
     policy's copy in the cache (made, or renewed when the package's differs)."""
     if not is_pretrained(target):
         return Path(target)
-    name = str(target)[len(PREFIX) :]
-    shipped = FOLDER / name
-    if not (shipped / MADE).is_file():
-        have = ", ".join(PREFIX + n for n in names()) or "none"
-        raise MademosError(f"{target}: no such pretrained policy; shipped: {have}")
+    shipped = shipped_folder(target)
+    name = shipped.name
     version = hashlib.sha256((shipped / "checkpoints" / "last.pt").read_bytes()).hexdigest()[:12]
     copy = cache_folder() / "pretrained" / f"{name}-{version}"
     if not (copy / MADE).is_file():  # made.json last: a copy cut short is made again
@@ -59,10 +56,21 @@ def run_dir(target: str | Path) -> Path:
     return copy
 
 
+def shipped_folder(target: str) -> Path:
+    """The package's folder of `pretrained:NAME`; an unknown NAME is an error listing the
+    shipped ones."""
+    shipped = FOLDER / str(target)[len(PREFIX) :]
+    if not (shipped / MADE).is_file():
+        have = ", ".join(PREFIX + n for n in names()) or "none"
+        raise MademosError(f"{target}: no such pretrained policy; shipped: {have}")
+    return shipped
+
+
 def cache_folder() -> Path:
     return Path(os.environ.get("MADEMOS_CACHE") or Path.home() / ".cache" / "mademos")
 
 
 def made(target: str) -> dict[str, Any]:
-    """How a shipped policy was made (its `made.json`)."""
-    return json.loads((run_dir(target) / MADE).read_text())
+    """How a shipped policy was made (its `made.json`, the package's: the cached copy is keyed
+    by the weights alone)."""
+    return json.loads((shipped_folder(target) / MADE).read_text())

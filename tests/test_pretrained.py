@@ -76,13 +76,28 @@ def test_decoupling_writes_into_the_cached_copy_not_the_package(shipped, tmp_pat
     assert load_run("pretrained:tiny", "decoupled").decoupling is not None
 
 
-def test_the_shipped_humanoid_walks_as_its_record_says():
-    assert "humanoid_terrain" in pretrained.names()
-    record = pretrained.made("pretrained:humanoid_terrain")
+def test_its_record_is_the_packages_even_after_the_weights_were_cached(shipped):
+    folder, record = shipped
+    pretrained.run_dir("pretrained:tiny")  # the cached copy, keyed by the weights
+    (folder / pretrained.MADE).write_text(json.dumps({**record, "evaluated": "new"}))
+    assert pretrained.made("pretrained:tiny")["evaluated"] == "new"
+    with pytest.raises(MademosError, match="shipped: pretrained:tiny"):
+        pretrained.made("pretrained:nope")
+
+
+def test_the_terrain_envs_ship_a_policy():
+    assert {"humanoid_terrain", "quadruped_terrain"} <= set(pretrained.names())
+
+
+@pytest.mark.parametrize("name", pretrained.names())
+def test_each_shipped_policy_walks_as_its_record_says(name):
+    record = pretrained.made(f"pretrained:{name}")
     assert record["env_steps"] > 0 and record["command"].startswith("mademos train")
+    assert "evaluated" in record and "cost" in record
     from mademos.workflows.evaluation import evaluate
 
-    run = load_run("pretrained:humanoid_terrain")
+    run = load_run(f"pretrained:{name}")
+    assert run.config.env_name == name
     measured = evaluate(run, num_envs=16, seconds=10.0)
     assert measured["forward_velocity"] >= 0.9 * measured["target_velocity"]
     assert measured["survival_rate"] >= 15 / 16
