@@ -86,7 +86,8 @@ def test_its_record_is_the_packages_even_after_the_weights_were_cached(shipped):
 
 
 def test_the_terrain_envs_ship_a_policy():
-    assert {"humanoid_terrain", "quadruped_terrain"} <= set(pretrained.names())
+    terrain = {"humanoid_terrain", "quadruped_terrain", "quadruped_arm_terrain"}
+    assert terrain <= set(pretrained.names())
 
 
 @pytest.mark.parametrize("name", pretrained.names())
