@@ -47,6 +47,11 @@ def x_display_opens(name: str) -> bool:
     return True
 
 
+def x_display_set_and_opens(environ: Mapping[str, str]) -> bool:
+    """Whether `environ` names an X display (`DISPLAY`) that accepts a connection."""
+    return bool(environ.get("DISPLAY")) and x_display_opens(environ["DISPLAY"])
+
+
 def display_available(environ: Mapping[str, str] = os.environ) -> bool:
     """Whether a window can open: on Linux a Wayland session or an X display that opens;
     macOS and Windows always."""
@@ -54,7 +59,7 @@ def display_available(environ: Mapping[str, str] = os.environ) -> bool:
         return True
     if environ.get("WAYLAND_DISPLAY"):
         return True
-    return bool(environ.get("DISPLAY")) and x_display_opens(environ["DISPLAY"])
+    return x_display_set_and_opens(environ)
 
 
 def choose_mujoco_gl(environ: MutableMapping[str, str] = os.environ) -> str | None:
@@ -62,7 +67,7 @@ def choose_mujoco_gl(environ: MutableMapping[str, str] = os.environ) -> str | No
     already or an X display opens. Returns the backend in force (None: MuJoCo's default)."""
     if "MUJOCO_GL" in environ:
         return environ["MUJOCO_GL"]
-    if environ.get("DISPLAY") and x_display_opens(environ["DISPLAY"]):
+    if x_display_set_and_opens(environ):
         return None
     for backend, libraries in HEADLESS_BACKENDS.items():
         if loadable(libraries):
