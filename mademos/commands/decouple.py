@@ -31,17 +31,20 @@ def add(commands: argparse._SubParsersAction) -> None:
     )
     decoupling.add_argument(
         "--criterion",
-        choices=["strength", "ablation"],
+        choices=["strength", "ablation", "joint"],
         default="strength",
         help="strength: the paper's C_ij / C_jj < ETA; ablation: cut each connection whose "
-        "removal alone costs less than --max-loss of the return (one evaluation per connection)",
+        "removal alone costs less than --max-loss of the return; joint: weakest first, keep "
+        "each cut while all the cuts together cost less than --max-loss (both: one evaluation "
+        "per connection)",
     )
     decoupling.add_argument(
         "--max-loss",
         type=float,
         default=0.01,
         metavar="FRACTION",
-        help="the ablation criterion's largest cost of one cut, as a fraction of the return",
+        help="the largest cost of one cut (ablation) or of all the cuts (joint), as a fraction "
+        "of the return",
     )
     by_hand = decoupling.add_mutually_exclusive_group()
     by_hand.add_argument(
@@ -65,7 +68,7 @@ def add(commands: argparse._SubParsersAction) -> None:
         "--episodes",
         type=arguments.positive_int,
         default=1,
-        help="with --criterion ablation: episodes of all robots per evaluation",
+        help="with --criterion ablation or joint: episodes of all robots per evaluation",
     )
     decoupling.add_argument(
         "--p",
@@ -99,13 +102,21 @@ def run(args: argparse.Namespace) -> None:
     arguments.print_result(args, record, lambda _: _summary(record, written))
 
 
-def _summary(record: dict, written: Path) -> str:
-    lines = [
-        f"  {cost['from']}->{cost['to']}: cut alone, the return drops by "
+def _cost_line(cost: dict) -> str:
+    """One ablation entry (cut alone) or joint trial (cut with those kept cut before it)."""
+    if "with_cut" in cost:
+        trial, verdict = f"cut with {cost['with_cut']} more", ": cut" if cost["cut"] else ": kept"
+    else:
+        trial, verdict = "cut alone", ""
+    return (
+        f"  {cost['from']}->{cost['to']}: {trial}, the return drops by "
         f"{cost['return_lost']:.3f} ± {cost['return_lost_ci95']:.3f} "
-        f"({100 * cost['fraction_lost']:.1f}%)"
-        for cost in record["connection_costs"] or []
-    ]
+        f"({100 * cost['fraction_lost']:.1f}%){verdict}"
+    )
+
+
+def _summary(record: dict, written: Path) -> str:
+    lines = [_cost_line(cost) for cost in record["connection_costs"] or []]
     rule = f"eta {record['eta']}" if record["rule"] == "strength" else record["rule"]
     lines.append(
         f"{rule}: removed {len(record['removed'])} of "

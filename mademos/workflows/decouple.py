@@ -8,6 +8,10 @@ Which connections go, by one of three rules:
 - `ablation`: every i -> j whose removal alone costs less than `max_loss` of the return, each
   connection's cost measured by a deterministic evaluation with only it cut, paired robot by
   robot with the uncut policy's (same seed, same starts).
+- `joint`: the connections weakest first by C_ij / C_jj, each cut on top of the cuts kept so
+  far and kept only while the policy with all of them loses less than `max_loss` of the
+  return (paired as above). Single cuts cannot see connections that are dispensable alone
+  and needed together; this sees the set it returns.
 - by hand: `cut` the listed connections, or `keep` only the listed ones between branches.
 
 Shapes: N robots, b branches, n motors.
@@ -44,7 +48,7 @@ from mademos.training.run_dir import DECOUPLED, RunDir
 from mademos.workflows import progress
 from mademos.workflows.evaluation import ci95, evaluate
 
-CRITERIA = ("strength", "ablation")
+CRITERIA = ("strength", "ablation", "joint")
 
 
 @dataclass
@@ -107,6 +111,34 @@ def parse_connections(text: str, agents: list[str], where: str) -> list[tuple[in
     return pairs
 
 
+class PairedReturns:
+    """Per robot-episode returns of deterministic evaluations of one run under changing
+    masks, against the run's policy as it was (the same seed and starts, so robot by robot)."""
+
+    def __init__(self, run: LoadedRun, num_envs: int, steps: int | None, seed: int, episodes: int):
+        self.run = run
+        self.settings = {"seed": seed, "episodes": episodes, "steps": steps, "per_robot": True}
+        self.num_envs = num_envs
+        with progress.labelled("the policy as it is"):
+            self.whole = self.returns()
+
+    def returns(self) -> np.ndarray:
+        """[num_envs * episodes] returns of the run's policy under its current mask."""
+        measured = evaluate(self.run, self.num_envs, **self.settings)
+        return np.asarray(measured["episode_returns"])
+
+    def loss(self, label: str) -> dict[str, float]:
+        """The return lost under the current mask: its mean, 95% half-width and fraction of
+        the uncut return."""
+        with progress.labelled(label):
+            lost = self.whole - self.returns()
+        return {
+            "return_lost": float(lost.mean()),
+            "return_lost_ci95": ci95(lost),
+            "fraction_lost": float(lost.mean() / max(abs(self.whole.mean()), 1e-9)),
+        }
+
+
 def connection_costs(
     run: LoadedRun,
     num_envs: int = EVAL_ROBOTS,
@@ -122,34 +154,53 @@ def connection_costs(
     actor = run.actor_critic.actor
     kept_mask = actor.mask.clone()
     agents = list(actor.agents)
-
-    def returns() -> np.ndarray:
-        measured = evaluate(
-            run, num_envs, seed=seed, episodes=episodes, steps=steps, per_robot=True
-        )
-        return np.asarray(measured["episode_returns"])
-
-    with progress.labelled("the policy as it is"):
-        whole = returns()
+    paired = PairedReturns(run, num_envs, steps, seed, episodes)
     costs = []
     try:
         kept = connections(actor.branch_motors, kept_mask)
         for n, (i, j) in enumerate(kept, 1):
             actor.mask.copy_(cut_connections(actor.branch_motors, [(i, j)], kept_mask))
-            with progress.labelled(f"cutting {agents[i]}->{agents[j]} ({n}/{len(kept)})"):
-                lost = whole - returns()
-            costs.append(
-                {
-                    "from": agents[i],
-                    "to": agents[j],
-                    "return_lost": float(lost.mean()),
-                    "return_lost_ci95": ci95(lost),
-                    "fraction_lost": float(lost.mean() / max(abs(whole.mean()), 1e-9)),
-                }
-            )
+            label = f"cutting {agents[i]}->{agents[j]} ({n}/{len(kept)})"
+            costs.append({"from": agents[i], "to": agents[j], **paired.loss(label)})
     finally:
         actor.mask.copy_(kept_mask)
     return costs
+
+
+def joint_cuts(
+    run: LoadedRun,
+    relative: torch.Tensor,
+    max_loss: float,
+    num_envs: int = EVAL_ROBOTS,
+    steps: int | None = None,
+    seed: int = EVAL_SEED,
+    episodes: int = 1,
+) -> list[dict[str, Any]]:
+    """The `joint` criterion's trials: the connections the run's mask keeps, weakest first by
+    `relative` [b, b] (C_ij / C_jj), each cut on top of the cuts kept so far; an entry per
+    trial with the return lost by the whole set tried (paired robot by robot with the uncut
+    policy) and whether the cut stays (`cut`: the set loses less than `max_loss` of the
+    return). Restores the run's mask."""
+    actor = run.actor_critic.actor
+    kept_mask = actor.mask.clone()
+    agents = list(actor.agents)
+    paired = PairedReturns(run, num_envs, steps, seed, episodes)
+    candidates = sorted(
+        connections(actor.branch_motors, kept_mask), key=lambda pair: float(relative[pair])
+    )
+    trials, cut = [], []
+    try:
+        for n, (i, j) in enumerate(candidates, 1):
+            actor.mask.copy_(cut_connections(actor.branch_motors, [*cut, (i, j)], kept_mask))
+            label = f"cutting {agents[i]}->{agents[j]} with {len(cut)} more ({n}/{len(candidates)})"
+            trial = {"from": agents[i], "to": agents[j], "with_cut": len(cut), **paired.loss(label)}
+            trial["cut"] = trial["fraction_lost"] < max_loss
+            if trial["cut"]:
+                cut.append((i, j))
+            trials.append(trial)
+    finally:
+        actor.mask.copy_(kept_mask)
+    return trials
 
 
 def decouple_run(
@@ -175,14 +226,16 @@ def decouple_run(
         eta_motor: the motor-level threshold on S_im / S_m for motors on several branches
             (None: no motor-level rule).
         steps: control steps of each measuring rollout and evaluation (default: one episode).
-        criterion: `strength` (the paper's eta rule) or `ablation` (cut what costs less than
-            `max_loss` of the return, each connection measured alone).
-        max_loss: the ablation criterion's largest fraction of the return a cut may cost.
+        criterion: `strength` (the paper's eta rule), `ablation` (cut what costs less than
+            `max_loss` of the return, each connection measured alone) or `joint` (weakest
+            first, each cut kept while all the cuts together cost less than `max_loss`).
+        max_loss: the largest fraction of the return a cut (ablation) or the set of cuts
+            (joint) may cost.
         cut: `A->B,...`: cut exactly these connections instead of a criterion.
         keep: `A->B,...`: keep only these connections between branches, cut all others.
         p: measure C with L-p norms (default: the run's `demos.p`), e.g. to compare runs
             trained with different p on one scale.
-        episodes: episodes of every ablation evaluation (more resolve smaller costs).
+        episodes: episodes of every ablation or joint evaluation (more resolve smaller costs).
     """
     files = RunDir(run_dir)
     rule = _rule(criterion, cut, keep, eta, eta_motor, max_loss)
@@ -211,6 +264,9 @@ def decouple_run(
     elif rule == "ablation":
         costs = connection_costs(run, num_envs, steps, seed, episodes)
         result = _cheap_cut(actor.branch_motors, actor.mask, agents, costs, max_loss)
+    elif rule == "joint":
+        costs = joint_cuts(run, relative, max_loss, num_envs, steps, seed, episodes)
+        result = _cheap_cut(actor.branch_motors, actor.mask, agents, costs, max_loss)
     else:
         try:
             result = decouple(
@@ -222,8 +278,8 @@ def decouple_run(
         "rule": rule,
         "eta": eta if rule == "strength" else None,
         "eta_motor": eta_motor,
-        "max_loss": max_loss if rule == "ablation" else None,
-        "episodes": episodes if rule == "ablation" else None,
+        "max_loss": max_loss if rule in ("ablation", "joint") else None,
+        "episodes": episodes if rule in ("ablation", "joint") else None,
         "p": run.config.demos.p if p is None else p,
         "num_envs": num_envs,
         "steps": steps,
@@ -245,7 +301,7 @@ def _cheap_cut(
     max_loss: float,
 ) -> Decoupling:
     """The decoupling that cuts every connection whose `connection_costs` entry costs less
-    than `max_loss` of the return."""
+    than `max_loss` of the return (for `joint_cuts`' trials: the cuts it kept)."""
     cheap = [
         (agents.index(c["from"]), agents.index(c["to"]))
         for c in costs
@@ -267,7 +323,7 @@ def _rule(
     if criterion not in CRITERIA:
         raise MademosError(f"decouple: criterion must be one of {', '.join(CRITERIA)}")
     if (cut is not None) + (keep is not None) + (criterion != "strength") > 1:
-        raise MademosError("decouple: give one of --cut, --keep or --criterion ablation")
+        raise MademosError("decouple: give one of --cut, --keep or --criterion ablation/joint")
     if (cut is not None or keep is not None) and (eta is not None or eta_motor is not None):
         raise MademosError("decouple: --cut and --keep make the mask by hand; drop --eta")
     if not 0 <= max_loss < 1:

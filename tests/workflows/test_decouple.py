@@ -144,6 +144,45 @@ def test_the_ablation_criterion_cuts_what_costs_less_than_its_bar(demos_run, cap
     assert "FL_leg->FR_leg: cut alone, the return drops by" in out and "ablation: removed" in out
 
 
+def _joint_invariants(record: dict, max_loss: float) -> list[dict]:
+    """The joint criterion's trials, checked: weakest first, each cut kept exactly when the set
+    loses less than `max_loss`, each tried on top of the cuts kept before it."""
+    trials, relative = record["connection_costs"], np.asarray(record["relative_strength"])
+    index = {name: i for i, name in enumerate(record["branches"])}
+    tried = [relative[index[t["from"]], index[t["to"]]] for t in trials]
+    assert len(trials) == 12 and tried == sorted(tried) and record["rule"] == "joint"
+    assert all(t["cut"] == (t["fraction_lost"] < max_loss) for t in trials)
+    assert [t["with_cut"] for t in trials] == [
+        sum(earlier["cut"] for earlier in trials[:n]) for n in range(len(trials))
+    ]
+    assert record["removed"] == [[t["from"], t["to"]] for t in trials if t["cut"]]
+    return trials
+
+
+def test_the_joint_criterion_cuts_weakest_first_while_the_set_costs_less_than_its_bar(
+    demos_run, capsys
+):
+    trials = _joint_invariants(
+        decouple_run(demos_run, criterion="joint", max_loss=0.5, **QUICK), 0.5
+    )
+    assert all(t["cut"] for t in trials)  # a one-iteration policy loses little to any cut
+    # a trial's loss is the whole set's: every cut before it and itself, evaluated together
+    whole = evaluate(load_run(demos_run), 4, steps=20)["episode_return"]
+    decouple_run(demos_run, cut=",".join(f"{t['from']}->{t['to']}" for t in trials), **QUICK)
+    cut = evaluate(load_run(demos_run, "decoupled"), 4, steps=20)["episode_return"]
+    assert whole - cut == pytest.approx(trials[-1]["return_lost"], abs=1e-6)
+    strict = _joint_invariants(
+        decouple_run(demos_run, criterion="joint", max_loss=0.0, **QUICK), 0.0
+    )
+    assert not all(
+        t["cut"] for t in strict
+    )  # the bar keeps some, and later trials go on without them
+    args = ["decouple", str(demos_run), "--criterion", "joint", "--num-envs", "4", "--steps", "5"]
+    assert main(args) == 0
+    out = capsys.readouterr().out
+    assert "cut with 0 more, the return drops by" in out and "joint: removed" in out
+
+
 @pytest.mark.parametrize(
     ("args", "message"),
     [
