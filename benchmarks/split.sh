@@ -14,12 +14,17 @@
 #   KEEP   the connections between branches that the paper's subsets keep (`decouple --keep`);
 #          "none" skips the paper's subsets (a robot the paper keeps whole: nothing to cut)
 #   TASKS  the transfer tasks, space-separated ("" for none)
+#   CRITERIA  the criteria beside eta that decouple and evaluate, space-separated (default
+#          "ablation"; "ablation joint" adds the joint criterion, "" neither)
+#   MAX_LOSS  their --max-loss (default: decouple's 1%)
 set -euo pipefail
 run=$1
 out=${2:-$run/split}
 p=${3:+--p $3}
 keep=${KEEP-left_leg->right_leg,right_leg->left_leg}
 tasks=${TASKS-humanoid_move_box humanoid_move_stick humanoid_hold_cup}
+criteria=${CRITERIA-ablation}
+max_loss=${MAX_LOSS:+--max-loss $MAX_LOSS}
 mkdir -p "$out"
 mademos eval "$run" --by-term --json > "$out/last-eval.json"
 rule() {  # NAME DECOUPLE-ARGS...: decouple by a rule, then evaluate the decoupled policy
@@ -29,7 +34,9 @@ rule() {  # NAME DECOUPLE-ARGS...: decouple by a rule, then evaluate the decoupl
   mademos eval "$run" --checkpoint decoupled --by-term --json > "$out/$name-eval.json"
 }
 rule eta
-rule ablation --criterion ablation
+for criterion in $criteria; do
+  rule "$criterion" --criterion "$criterion" $max_loss
+done
 if [ "$keep" != none ]; then
   rule paper --keep "$keep"
   for task in $tasks; do

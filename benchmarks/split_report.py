@@ -6,9 +6,9 @@ directory per run:
 
 For each: the connection strengths C_ij and C_ij / C_jj as `mademos decouple` measured them,
 the subsets at eta, one evaluation row per policy (last, eta's removal, the ablation
-criterion's, the paper's subsets), the return by term where the paper's subsets differ from
-the last policy, each connection's ablation cost beside its relative strength, and the
-transfers of the paper's subsets.
+criterion's, the joint criterion's, the paper's subsets), the return by term where the paper's
+subsets differ from the last policy, each connection's ablation cost beside its relative
+strength, the joint criterion's trials, and the transfers of the paper's subsets.
 """
 
 from __future__ import annotations
@@ -22,7 +22,8 @@ import numpy as np
 POLICIES = {
     "last-eval": "as trained",
     "eta-eval": "eta = 0.04 (the paper's rule)",
-    "ablation-eval": "ablation criterion (< 1% each)",
+    "ablation-eval": "ablation criterion (each cut alone under --max-loss)",
+    "joint-eval": "joint criterion (all the cuts together under --max-loss)",
     "paper-eval": "the paper's subsets (made by hand)",
 }
 
@@ -85,6 +86,27 @@ def ablation(directory: Path) -> None:
     print(f"\nThe ablation criterion (< {record['max_loss']:.0%} each) leaves {subsets}")
 
 
+def joint(directory: Path) -> None:
+    record = load(directory / "joint.json")
+    if record is None or not record.get("connection_costs"):
+        return
+    branches, relative = record["branches"], np.asarray(record["relative_strength"])
+    print(
+        "\n| trial (weakest first) | C_ij / C_jj | cut before it "
+        "| return lost, all together | % | kept cut |"
+    )
+    print("|---|---|---|---|---|---|")
+    for trial in record["connection_costs"]:
+        i, j = branches.index(trial["from"]), branches.index(trial["to"])
+        print(
+            f"| {trial['from']} -> {trial['to']} | {relative[i, j]:.3f} | {trial['with_cut']} | "
+            f"{trial['return_lost']:.3f} ± {trial['return_lost_ci95']:.3f} | "
+            f"{100 * trial['fraction_lost']:.1f} | {'yes' if trial['cut'] else 'no'} |"
+        )
+    subsets = ", ".join("{" + ", ".join(s) + "}" for s in record["subsets"])
+    print(f"\nThe joint criterion (all cuts < {record['max_loss']:.0%}) leaves {subsets}")
+
+
 def transfers(directory: Path) -> None:
     rows = [
         (path.stem.removeprefix("paper-"), load(path))
@@ -117,6 +139,7 @@ def main() -> None:
             strengths(eta)
         evaluations(directory)
         ablation(directory)
+        joint(directory)
         transfers(directory)
 
 
