@@ -38,7 +38,7 @@ env:
     line_search_iterations: 50
     ground_contact: all
     substeps: 4
-    nthread: 2
+    nthread: 1
   control:
     action_scale: 0.25
   commands:
@@ -158,7 +158,7 @@ runner:
   logger: none
   project: null
   device: auto
-  torch_threads: 0
+  torch_threads: 1
   rollout_threads: 1
   precision: auto
   compile: true
@@ -188,7 +188,7 @@ critic_hidden:
 - 128
 demos:
   weight: 0.01
-  p: 1.0
+  p: 2.0
   threshold: 0.04
   decouple_at: 0
 init:
@@ -199,4 +199,4 @@ init:
   reinit_std: null
 record:
   mademos_version: 0.1.0
-  git_commit: 806f5f11b9d36c31e18ef85ee4a44ae4d7ee8582-dirty
+  git_commit: d56b6b479a59c27ca56ab834b64e1778e98b4362
