@@ -130,7 +130,7 @@ env:
     - stairs_down
     levels: 10
     tile_size: 8.0
-    horizontal_scale: 0.1
+    horizontal_scale: 0.05
     platform: 2.0
     max_slope: 0.25
     min_rough: 0.01
@@ -148,7 +148,7 @@ env:
   last_action: applied
 runner:
   num_envs: 512
-  total_steps: 16000000
+  total_steps: 20000000
   seed: 0
   save_interval: 25
   keep_checkpoints: 1000
@@ -185,7 +185,7 @@ critic_hidden:
 - 128
 demos:
   weight: 0.01
-  p: 1.0
+  p: 2.0
   threshold: 0.04
   decouple_at: 0
 init:
@@ -196,4 +196,4 @@ init:
   reinit_std: null
 record:
   mademos_version: 0.1.0
-  git_commit: 99cf615d2ec842a1bf7d9dcccb75aab3368e8c55
+  git_commit: d56b6b479a59c27ca56ab834b64e1778e98b4362
