@@ -41,7 +41,7 @@ env:
     line_search_iterations: 50
     ground_contact: all
     substeps: 4
-    nthread: 2
+    nthread: 1
   control:
     action_scale: 0.25
   commands:
@@ -165,7 +165,7 @@ runner:
   logger: none
   project: null
   device: auto
-  torch_threads: 0
+  torch_threads: 1
   rollout_threads: 1
   precision: auto
   compile: true
@@ -195,7 +195,7 @@ critic_hidden:
 - 128
 demos:
   weight: 0.01
-  p: 1.0
+  p: 2.0
   threshold: 0.04
   decouple_at: 0
 init:
@@ -206,4 +206,4 @@ init:
   reinit_std: null
 record:
   mademos_version: 0.1.0
-  git_commit: 406e59213f596de6ee408c92e497193f6d244304
+  git_commit: 5e0a9e451de1486fee06098dcbd0d84a43764531
