@@ -32,6 +32,10 @@ def load(path: Path) -> dict | None:
     return json.loads(path.read_text()) if path.is_file() else None
 
 
+def subsets_text(record: dict) -> str:
+    return ", ".join("{" + ", ".join(s) + "}" for s in record["subsets"])
+
+
 def strengths(record: dict) -> None:
     branches = record["branches"]
     for title, key in (("C_ij / C_jj", "relative_strength"), ("C_ij", "strength")):
@@ -41,8 +45,7 @@ def strengths(record: dict) -> None:
         print("|---|" + "---|" * len(branches))
         for i, source in enumerate(branches):
             print(f"| {source} | " + " | ".join(f"{v:.3f}" for v in values[i]) + " |")
-    subsets = ", ".join("{" + ", ".join(s) + "}" for s in record["subsets"])
-    print(f"\nAt eta = {record['eta']}: subsets {subsets}")
+    print(f"\nAt eta = {record['eta']}: subsets {subsets_text(record)}")
 
 
 def evaluations(directory: Path) -> None:
@@ -82,8 +85,9 @@ def ablation(directory: Path) -> None:
             f"{cost['return_lost']:.3f} ± {cost['return_lost_ci95']:.3f} | "
             f"{100 * cost['fraction_lost']:.1f} |"
         )
-    subsets = ", ".join("{" + ", ".join(s) + "}" for s in record["subsets"])
-    print(f"\nThe ablation criterion (< {record['max_loss']:.0%} each) leaves {subsets}")
+    print(
+        f"\nThe ablation criterion (< {record['max_loss']:.0%} each) leaves {subsets_text(record)}"
+    )
 
 
 def joint(directory: Path) -> None:
@@ -103,8 +107,9 @@ def joint(directory: Path) -> None:
             f"{trial['return_lost']:.3f} ± {trial['return_lost_ci95']:.3f} | "
             f"{100 * trial['fraction_lost']:.1f} | {'yes' if trial['cut'] else 'no'} |"
         )
-    subsets = ", ".join("{" + ", ".join(s) + "}" for s in record["subsets"])
-    print(f"\nThe joint criterion (all cuts < {record['max_loss']:.0%}) leaves {subsets}")
+    print(
+        f"\nThe joint criterion (all cuts < {record['max_loss']:.0%}) leaves {subsets_text(record)}"
+    )
 
 
 def transfers(directory: Path) -> None:

@@ -49,6 +49,7 @@ from mademos.workflows import progress
 from mademos.workflows.evaluation import ci95, evaluate
 
 CRITERIA = ("strength", "ablation", "joint")
+EVALUATED = ("ablation", "joint")  # the criteria that evaluate the policy with cuts
 
 
 @dataclass
@@ -261,11 +262,11 @@ def decouple_run(
     relative = relative_strength(measured.strength)
     if by_hand is not None:
         result = by_hand
-    elif rule == "ablation":
-        costs = connection_costs(run, num_envs, steps, seed, episodes)
-        result = _cheap_cut(actor.branch_motors, actor.mask, agents, costs, max_loss)
-    elif rule == "joint":
-        costs = joint_cuts(run, relative, max_loss, num_envs, steps, seed, episodes)
+    elif rule in EVALUATED:
+        if rule == "ablation":
+            costs = connection_costs(run, num_envs, steps, seed, episodes)
+        else:
+            costs = joint_cuts(run, relative, max_loss, num_envs, steps, seed, episodes)
         result = _cheap_cut(actor.branch_motors, actor.mask, agents, costs, max_loss)
     else:
         try:
@@ -278,8 +279,8 @@ def decouple_run(
         "rule": rule,
         "eta": eta if rule == "strength" else None,
         "eta_motor": eta_motor,
-        "max_loss": max_loss if rule in ("ablation", "joint") else None,
-        "episodes": episodes if rule in ("ablation", "joint") else None,
+        "max_loss": max_loss if rule in EVALUATED else None,
+        "episodes": episodes if rule in EVALUATED else None,
         "p": run.config.demos.p if p is None else p,
         "num_envs": num_envs,
         "steps": steps,
