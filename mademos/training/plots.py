@@ -89,6 +89,7 @@ def connection_grid(
     figure = Figure(figsize=(2.6 * n, 2.2 * n), layout="constrained")
     axes = figure.subplots(n, n, sharex=True, squeeze=False)
     steps = metrics["env_steps"]
+    marker = "o" if len(steps) == 1 else None
     for i, source in enumerate(branches):
         for j, target in enumerate(branches):
             axis = axes[i][j]
@@ -96,11 +97,13 @@ def connection_grid(
                 axis.axis("off")
                 axis.text(0.5, 0.5, source, ha="center", va="center", fontsize=10)
                 continue
-            axis.plot(steps, metrics[connection_column(source, target)], lw=1.2)
+            # a run of one iteration is one point: marked, on an axis that starts at 0 steps
+            axis.plot(steps, metrics[connection_column(source, target)], lw=1.2, marker=marker)
             axis.axhline(threshold, color="r", ls="--", lw=0.8)
             axis.set_ylim(bottom=0)
             axis.set_title(f"{source} -> {target}", fontsize=8)
             axis.tick_params(labelsize=7)
+    axes[0][-1].set_xlim(0, 1.05 * max(steps))
     figure.suptitle(f"relative connection strength C_ij / C_jj (threshold {threshold})")
     figure.savefig(path, dpi=110)
 
