@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import copy
 import math
+import sys
 from dataclasses import dataclass
 
 import mujoco
@@ -184,7 +185,9 @@ class Offscreen:
         self.gl = None
 
     def __del__(self) -> None:
-        self.close()
+        # at interpreter exit the GL bindings may already be gone; the process frees it all
+        if not sys.is_finalizing():
+            self.close()
 
 
 class RobotCamera:
@@ -210,10 +213,12 @@ class RobotCamera:
             self._data = mujoco.MjData(self._terrain.model)
         model, data = self._terrain.model, self._data
         mujoco.mj_setState(model, data, state, FULL)
-        mujoco.mj_kinematics(model, data)
-        for field in self._terrain.follow(data.xpos[1][:2]):
-            self._screen.upload_hfield(model, field)
         mujoco.mj_forward(model, data)
+        moved = self._terrain.follow(data.xpos[1][:2])
+        for field in moved:
+            self._screen.upload_hfield(model, field)
+        if moved:
+            mujoco.mj_kinematics(model, data)  # the ground geom's pose, from its new position
         camera = mujoco.MjvCamera()
         follow_robot(camera)
         return self._screen.render(model, data, camera)

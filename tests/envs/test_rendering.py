@@ -3,6 +3,10 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+import textwrap
+
 import mujoco
 import numpy as np
 import pytest
@@ -116,3 +120,19 @@ def test_cameras_render_and_close_independently():
 def test_a_window_too_small_to_draw_is_refused(points):
     with pytest.raises(ValueError, match="window"):
         TerrainWindow(terrain_model(), points)
+
+
+def test_a_camera_left_open_at_exit_exits_quietly():
+    script = textwrap.dedent(
+        """
+        from tests.envs.test_rendering import RobotCamera, state_at, terrain_model
+        model = terrain_model()
+        camera = RobotCamera(model)
+        camera.frame(state_at(model, 9.3, 6.1))
+        """
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, timeout=120, check=False
+    )
+    assert done.returncode == 0, done.stderr
+    assert "Exception ignored" not in done.stderr
