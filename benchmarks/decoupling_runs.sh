@@ -29,16 +29,7 @@ for budget in "${budgets[@]}"; do
     steps=${budget##*:}
     for seed in $seeds; do
         run="$runs/$env-demos-s$seed"
-        if [[ ! -f "$run/plots/learning_curve.png" ]]; then
-            start=$(date +%s)
-            if [[ -f "$run/checkpoints/last.pt" ]]; then
-                mademos train --resume "$run" --set runner.progress=false
-            else
-                mademos train --algo demos --env "$env" --seed "$seed" --steps "$steps" \
-                    --run-dir "$run" --set runner.progress=false
-            fi
-            printf '%s\t%s\t%s\n' "$run" "$steps" "$(($(date +%s) - start))" >>"$runs/costs.tsv"
-        fi
+        bash "$(dirname "$0")/train_or_resume.sh" "$run" "$env" "$seed" "$steps" "$runs/costs.tsv"
         [[ -f "$run/decoupling.json" ]] || mademos decouple "$run" --json >/dev/null
         for checkpoint in last decoupled; do
             report="$run/eval_$checkpoint.json"
