@@ -24,7 +24,8 @@ fi
 read -r -a sets <<<"${SET:-}"
 mkdir -p "$runs"
 
-# The connections the paper's subsets keep on each robot (split.sh's KEEP), and its tasks.
+# The connections the paper's subsets keep on each quadruped (split.sh's KEEP); the transfer
+# tasks are the humanoid's alone.
 legs=(FL_leg FR_leg RL_leg RR_leg)
 arm_keep=()
 for from in "${legs[@]}"; do
@@ -33,7 +34,6 @@ for from in "${legs[@]}"; do
     done
 done
 declare -A keep=([quadruped_terrain]=none [quadruped_arm_terrain]=$(IFS=,; echo "${arm_keep[*]}"))
-declare -A tasks=([quadruped_terrain]="" [quadruped_arm_terrain]="")
 
 for budget in "${budgets[@]}"; do
     env=${budget%%:*}
@@ -44,8 +44,7 @@ for budget in "${budgets[@]}"; do
         [[ -f "$run/split/done" ]] && continue
         start=$(date +%s)
         (
-            [[ -v "keep[$env]" ]] && export KEEP=${keep[$env]}
-            [[ -v "tasks[$env]" ]] && export TASKS=${tasks[$env]}
+            [[ -v "keep[$env]" ]] && export KEEP=${keep[$env]} TASKS=
             CRITERIA=${CRITERIA-} bash "$here/split.sh" "$run" "$run/split"
         )
         touch "$run/split/done"
