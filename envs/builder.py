@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Protocol
 
@@ -20,10 +20,10 @@ import numpy as np
 import trimesh
 import yourdfpy
 
-from mademos.errors import UrdfError
+from mademos.errors import ConfigError, UrdfError
 from mademos.robot import Robot
 from mademos.robot.branches import depth_first
-from mademos.robot.urdf import ACTUATED_TYPES, UrdfWarning, repaired_inertial
+from mademos.robot.urdf import ACTUATED_TYPES, UrdfWarning, repaired_inertial, summarized_repairs
 
 MUJOCO_MESH_FORMATS = (".stl", ".obj", ".msh")  # MuJoCo reads only binary STL
 # Bodies take their inertia from the URDF, but MuJoCo still computes each mesh's own (to frame
@@ -40,6 +40,21 @@ ROBOT_BITS = (0, 1)
 ROBOT_SELF_BITS = (2, 3)
 CONTACT_FOUND = 1 << int(mujoco.mjtConDataField.mjCONDATA_FOUND)
 GROUND_CONTACTS = ("all", "feet")
+
+
+@dataclass
+class MotorGains:
+    """One motor's own PD gains and armature; None: the builder config's value.
+
+    Attributes:
+        kp: stiffness [N m / rad].
+        kd: damping [N m s / rad].
+        armature: rotor inertia [kg m^2].
+    """
+
+    kp: float | None = None
+    kd: float | None = None
+    armature: float | None = None
 
 
 @dataclass
@@ -61,6 +76,8 @@ class BuilderConfig:
         line_search_iterations: the most line-search iterations in each (MuJoCo's default).
         ground_contact: which links touch the ground: `all`, or `feet` (the robot's feet
             alone; the other links pass through it, and its `collision` reward never fires).
+        motor_gains: motor -> its own gains, where they differ from kp, kd and armature (a
+            robot without the paper's gains: `envs/motor_gains.py` derives them).
     """
 
     kp: float = 40.0
@@ -75,6 +92,7 @@ class BuilderConfig:
     solver_iterations: int = 100
     line_search_iterations: int = 50
     ground_contact: str = "all"
+    motor_gains: dict[str, MotorGains] = field(default_factory=dict)
 
     def __post_init__(self):
         if self.solver_iterations < 1 or self.line_search_iterations < 1:
@@ -84,6 +102,20 @@ class BuilderConfig:
                 f"ground_contact must be one of {', '.join(GROUND_CONTACTS)}, "
                 f"got '{self.ground_contact}'"
             )
+        for motor, gains in self.motor_gains.items():
+            given = [v for v in (gains.kp, gains.kd, gains.armature) if v is not None]
+            if any(not np.isfinite(v) or v < 0 for v in given):
+                raise ValueError(f"motor_gains of '{motor}' must be finite and >= 0")
+
+    def gains(self, motor: str) -> tuple[float, float, float]:
+        """(kp, kd, armature) of one motor."""
+        own = self.motor_gains.get(motor, MotorGains())
+        return tuple(
+            default if value is None else value
+            for value, default in zip(
+                (own.kp, own.kd, own.armature), (self.kp, self.kd, self.armature), strict=True
+            )
+        )
 
 
 def ground_material(spec: mujoco.MjSpec, squares: float) -> str:
@@ -135,6 +167,16 @@ def build_spec(
             spec and the friction coefficient.
     """
     config = config or BuilderConfig()
+    unknown = sorted(set(config.motor_gains) - set(robot.motors))
+    if unknown:
+        raise ConfigError(
+            f"sim.motor_gains names joints that are not motors of {robot.path}: {unknown}"
+        )
+    with summarized_repairs(robot.path):
+        return _robot_spec(robot, config, add_ground)
+
+
+def _robot_spec(robot: Robot, config: BuilderConfig, add_ground) -> mujoco.MjSpec:
     spec = mujoco.MjSpec()
     spec.modelname = robot.name
     spec.option.timestep = config.timestep
@@ -265,7 +307,7 @@ def _add_joint(
         name=joint.name,
         type=kind,
         axis=axis,
-        armature=config.armature,
+        armature=config.gains(joint.name)[2],
         damping=config.joint_damping + _urdf_damping(joint),
     )
     motor = robot.joints.get(joint.name)  # None for a mimic joint: its leader sets its range
@@ -333,7 +375,8 @@ def _add_actuator(
     actuator = spec.add_actuator(
         name=motor_name, target=motor_name, trntype=mujoco.mjtTrn.mjTRN_JOINT
     )
-    actuator.set_to_position(kp=config.kp, kv=config.kd)
+    kp, kd, _ = config.gains(motor_name)
+    actuator.set_to_position(kp=kp, kv=kd)
     if np.isfinite(motor.lower):
         actuator.ctrlrange = [motor.lower, motor.upper]
         actuator.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
@@ -433,7 +476,9 @@ class _MeshLibrary:
             UrdfWarning(
                 f"{self.robot.path}: link '{link}' uses "
                 f"{'ASCII STL' if ascii_stl else path.suffix} mesh '{path.name}'; "
-                "converted to binary STL"
+                "converted to binary STL",
+                f"{'ASCII STL' if ascii_stl else path.suffix} meshes converted to binary STL",
+                path.name,
             ),
             stacklevel=2,
         )

@@ -7,8 +7,9 @@ from typing import Any
 
 from mademos.config import build, load_yaml, merge, to_dict
 from mademos.env_names import env_config_dir, registered
-from mademos.envs.config import EnvConfig, RewardConfig
+from mademos.envs.config import EnvConfig, SimConfig
 from mademos.envs.locomotion import LocomotionEnv
+from mademos.envs.robot_description import describe
 from mademos.errors import ConfigError
 from mademos.robot import BUNDLED, Robot
 
@@ -42,9 +43,11 @@ def env_config(name: str, overrides: dict[str, Any] | None = None) -> EnvConfig:
 
     An override `robot` (or `urdf`) naming another robot than the env's drops the env's
     robot-specific sections first (`ROBOT_SPECIFIC`: they name the other robot's joints and
-    links) and switches the `gait_contact` term off: the new robot has no reference gait, so
-    the style reward is `gait_pose` holding its standing pose. A bundled robot's pose file
-    fills in the pose settings left unset, so that the config holds the pose it builds.
+    links). A bundled robot's pose file fills in the pose settings left unset, so that the
+    config holds the pose it builds. Any other robot (a real one by name, or a URDF) gets
+    everything robot-specific derived from its URDF (`robot_description.describe`: pose,
+    gains, feet, gait, terminations, size-scaled settings), under whatever the env file and
+    the overrides say: any part given there wins.
     """
     overrides = dict(overrides or {})
     urdf = overrides.pop("urdf", None)
@@ -54,12 +57,13 @@ def env_config(name: str, overrides: dict[str, Any] | None = None) -> EnvConfig:
     robot = overrides.get("robot")
     if robot is not None and robot != data.get("robot", EnvConfig.robot):
         data = {key: value for key, value in data.items() if key not in ROBOT_SPECIFIC}
-        rewards = dict(data.get("rewards", {}))
-        rewards["scales"] = {**rewards.get("scales", RewardConfig().scales), "gait_contact": 0.0}
-        data["rewards"] = rewards
+    given = merge(data, overrides)
+    robot = given.get("robot", EnvConfig.robot)
+    if robot not in BUNDLED:
+        given = merge(_derived(robot, given), given)
     # on top of the dataclass defaults, so that an override of one entry of a mapping (one
     # reward scale) keeps the others
-    data = merge(merge(to_dict(EnvConfig()), data), overrides)
+    data = merge(to_dict(EnvConfig()), given)
     if data["robot"] in BUNDLED:
         pose = Robot.bundled_pose(data["robot"])
         # an override of some angles keeps the pose file's others
@@ -67,6 +71,19 @@ def env_config(name: str, overrides: dict[str, Any] | None = None) -> EnvConfig:
         data.update({key: value for key, value in pose.items() if data.get(key) is None})
         data["default_angles"] = angles
     return build(EnvConfig, data, where=f"env '{name}'")
+
+
+def _derived(robot: str, given: dict[str, Any]) -> dict[str, Any]:
+    """The derived sections for `robot`, from what the env and overrides `given` fix."""
+    sim = {**to_dict(SimConfig()), **(given.get("sim") or {})}
+    return describe(
+        robot,
+        timestep=sim["timestep"],
+        drop_height=sim["drop_height"],
+        feet=given.get("feet"),
+        branches=given.get("branches"),
+        terrain=given.get("terrain") is not None,
+    )
 
 
 def make(

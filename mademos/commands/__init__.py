@@ -6,6 +6,7 @@ COMMANDS = (
     "play",
     "envs",
     "branches",
+    "describe",
     "train",
     "config",
     "eval",

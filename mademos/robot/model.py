@@ -16,6 +16,7 @@ import yourdfpy
 
 from mademos.errors import ConfigError, UrdfError
 from mademos.robot import branches as division
+from mademos.robot import catalog
 from mademos.robot import urdf as urdf_io
 
 BUNDLED = ("quadruped", "humanoid", "quadruped_arm")
@@ -95,6 +96,10 @@ class Robot:
         name: str | None = None,
     ):
         self.path = Path(path)
+        with urdf_io.summarized_repairs(self.path):
+            self._read(branches, default_angles, base_height, feet, name)
+
+    def _read(self, branches, default_angles, base_height, feet, name) -> None:
         self.urdf: yourdfpy.URDF = urdf_io.load_urdf(self.path)
         self.name = name or self.urdf.robot.name or self.path.stem
         self.child_joints = self._child_joints()
@@ -162,14 +167,18 @@ class Robot:
 
     @classmethod
     def resolve(cls, name_or_path: str | Path, **options) -> Robot:
-        """A bundled robot by name, else a URDF by path."""
+        """A bundled robot by name, else a real robot by name (`catalog.REAL_ROBOTS`, from the
+        `robots` extra), else a URDF by path."""
         if str(name_or_path) in BUNDLED:
             return cls.bundled(str(name_or_path), **options)
+        if str(name_or_path) in catalog.REAL_ROBOTS:
+            name = str(name_or_path)
+            return cls.from_urdf(catalog.real_robot_urdf(name), **{"name": name, **options})
         path = Path(name_or_path)
         if path.suffix.lower() != ".urdf" and not path.exists():
             raise ConfigError(
-                f"unknown robot '{name_or_path}': not a bundled robot ({', '.join(BUNDLED)}) "
-                "and not a URDF file"
+                f"unknown robot '{name_or_path}': not a bundled robot ({', '.join(BUNDLED)}), "
+                f"not a real one ({', '.join(catalog.REAL_ROBOTS)}) and not a URDF file"
             )
         return cls.from_urdf(path, **options)
 
@@ -280,7 +289,9 @@ class Robot:
                 warnings.warn(
                     urdf_io.UrdfWarning(
                         f"{self.path}: joint '{joint.name}' has lower limit = upper limit "
-                        f"({lower}); taken as unlimited"
+                        f"({lower}); taken as unlimited",
+                        "joints with lower = upper limit, taken as unlimited",
+                        joint.name,
                     ),
                     stacklevel=4,
                 )

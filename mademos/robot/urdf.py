@@ -7,9 +7,11 @@ tree), so that a broken file gives one message naming the element instead of a t
 
 from __future__ import annotations
 
+import contextlib
 import io
 import os
 import warnings
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -26,7 +28,59 @@ MIN_INERTIA = 1e-6  # kg m^2; smallest principal moment of a repaired inertia
 
 
 class UrdfWarning(UserWarning):
-    """A URDF problem that was repaired (invalid inertia, unreadable mesh format)."""
+    """A URDF problem that was repaired (invalid inertia, unreadable mesh format).
+
+    Attributes:
+        repair: what kind of repair, as a short phrase ("mass 0 -> 1 g"); grouped by it in
+            `summarized_repairs`.
+        subject: the link, joint or mesh repaired.
+    """
+
+    def __init__(self, message: str, repair: str = "", subject: str = ""):
+        super().__init__(message)
+        self.repair, self.subject = repair or message, subject
+
+
+SHOWN_ONE_BY_ONE = 3  # this many repairs or fewer are told in full; more, grouped by kind
+NAMES_SHOWN = 4
+_TOLD: set[tuple[str, str]] = set()  # (URDF, summary) already warned of in this process
+
+
+@contextlib.contextmanager
+def summarized_repairs(path: Path) -> Iterator[None]:
+    """Gathers the `UrdfWarning`s raised inside into one warning, told once a process for each
+    URDF: each repair in full when there are few, else one line per kind of repair with the
+    links it touched (a real robot's URDF has dozens: massless camera frames, flat inertias,
+    DAE meshes). The warning is placed at the URDF file itself, not at a line of mademos."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        yield
+    repairs = []
+    for record in caught:
+        if isinstance(record.message, UrdfWarning):
+            repairs.append(record.message)
+        else:
+            warnings.warn_explicit(record.message, record.category, record.filename, record.lineno)
+    if not repairs:
+        return
+    if len(repairs) <= SHOWN_ONE_BY_ONE:
+        lines = [str(r).removeprefix(f"{path}: ") for r in repairs]
+    else:
+        groups: dict[str, list[str]] = {}
+        for repair in repairs:
+            groups.setdefault(repair.repair, []).append(repair.subject)
+        lines = []
+        for kind, subjects in groups.items():
+            names = ", ".join(subjects[:NAMES_SHOWN])
+            more = f" and {len(subjects) - NAMES_SHOWN} more" if len(subjects) > NAMES_SHOWN else ""
+            lines.append(f"{kind}: {len(subjects)} ({names}{more})")
+    heading = f"{len(repairs)} repair{'s' if len(repairs) > 1 else ''} of the URDF"
+    text = "\n  ".join([heading, *lines])
+    if (str(path), text) in _TOLD:
+        return
+    _TOLD.add((str(path), text))
+    # line 0: no source line to print under the message
+    warnings.warn_explicit(UrdfWarning(text), UrdfWarning, str(path), 0)
 
 
 def parse_xml(path: Path) -> etree._Element:
@@ -199,7 +253,11 @@ def repaired_inertial(path: Path, link: yourdfpy.Link) -> tuple[float, np.ndarra
     )
     if not np.isfinite(mass) or mass <= 0.0:
         warnings.warn(
-            UrdfWarning(f"{path}: link '{link.name}' has mass {mass}; using {MIN_MASS} kg"),
+            UrdfWarning(
+                f"{path}: link '{link.name}' has mass {mass}; using {MIN_MASS} kg",
+                f"links with no mass, given {MIN_MASS} kg",
+                link.name,
+            ),
             stacklevel=3,
         )
         mass = MIN_MASS
@@ -216,7 +274,9 @@ def repaired_inertial(path: Path, link: yourdfpy.Link) -> tuple[float, np.ndarra
     warnings.warn(
         UrdfWarning(
             f"{path}: link '{link.name}' has invalid inertia (principal moments "
-            f"{np.round(moments, 9).tolist()}); repaired to {np.round(fixed, 9).tolist()}"
+            f"{np.round(moments, 9).tolist()}); repaired to {np.round(fixed, 9).tolist()}",
+            "links with invalid inertia, repaired",
+            link.name,
         ),
         stacklevel=3,
     )

@@ -77,7 +77,11 @@ def evaluate(
         **_rate("survival_rate", totals["upright"]),
         "episode_return": float(earned.mean()),
         "episode_return_ci95": ci95(earned),
+        # a crawl shows here: the base's mean height while up, against the standing one
+        "base_height": float(totals["height"].sum() / max(alive_for.sum(), 1.0)),
+        "standing_height": robots.home_height,
     }
+    result["base_height_ratio"] = result["base_height"] / robots.home_height
     if by_term:
         result.update(
             {f"return_{name}": float(totals[f"term/{name}"].mean()) for name in robots.reward_names}
@@ -103,12 +107,14 @@ def _episode(
     """One episode of `steps` control steps from `obs` (`stepped()` after each), each of the N
     robots counted while it is up: its forward velocity summed (`moved`), its return
     (`earned`, and `term/<name>` per reward term with `by_term`), its steps up (`alive_for`),
+    its base height above the ground summed (`height`),
     whether it stayed `upright` and, for a held object, whether it was `kept_object` and
     `unspilled`; each [N]."""
     robots, first = env.env, env.agents[0]
     num_envs = robots.num_envs
     fell = np.zeros(num_envs, dtype=bool)
     moved, earned, alive_for = np.zeros(num_envs), np.zeros(num_envs), np.zeros(num_envs)
+    height = np.zeros(num_envs)
     dropped, spilled = np.zeros(num_envs, dtype=bool), np.zeros(num_envs, dtype=bool)
     earned_by_term = {name: np.zeros(num_envs) for name in robots.reward_names if by_term}
     for _ in range(steps):
@@ -117,6 +123,7 @@ def _episode(
         alive = ~fell
         moved += np.where(alive, info["forward_velocity"], 0.0)
         earned += np.where(alive, reward, 0.0)
+        height += np.where(alive, robots.base_height(), 0.0)
         for name, sums in earned_by_term.items():
             sums += np.where(alive, info["reward_terms"][name], 0.0)
         alive_for += alive
@@ -129,6 +136,7 @@ def _episode(
         "moved": moved,
         "earned": earned,
         "alive_for": alive_for,
+        "height": height,
         "upright": ~fell,
         "kept_object": ~dropped,
         "unspilled": ~spilled,

@@ -71,7 +71,8 @@ def state_part(env, name: str) -> slice:
 
 
 def test_registered_envs():
-    walking = [f"{robot}_{ground}" for robot in DIMS for ground in ("flat", "terrain")]
+    robots = [*DIMS, "go1", "g1", "b1_z1"]
+    walking = [f"{robot}_{ground}" for robot in robots for ground in ("flat", "terrain")]
     tasks = [
         f"humanoid_{task}{ground}"
         for task in ("move_box", "move_stick", "hold_cup")

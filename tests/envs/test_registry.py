@@ -6,8 +6,9 @@ from __future__ import annotations
 import pytest
 
 from mademos.config import load_yaml, merge, to_dict
-from mademos.envs.config import EnvConfig, GaitConfig, RewardConfig, TerminationConfig
+from mademos.envs.config import EnvConfig, RewardConfig
 from mademos.envs.registry import env_config, env_config_dir, load_env_dict
+from mademos.envs.robot_description import describe
 
 TWO_LEGS = [
     ("l_hip", "revolute", "base", "l_thigh"),
@@ -24,13 +25,17 @@ def test_a_registered_env_keeps_its_own_robot_settings():
     assert config.rewards.scales["gait_contact"] > 0
 
 
-def test_another_robot_drops_the_env_robot_specific_sections(write_urdf):
+def test_another_robot_gets_its_own_derived_sections_instead_of_the_envs(write_urdf):
     path = str(write_urdf(TWO_LEGS))
     config = env_config("humanoid_terrain", {"robot": path, "commands": {"forward_velocity": 0.3}})
+    derived = describe(path)
     assert config.robot == path
-    assert config.gait == GaitConfig() and config.termination == TerminationConfig()
-    assert config.feet is None and config.branches is None
-    assert config.rewards.scales == {**RewardConfig().scales, "gait_contact": 0.0}
+    # the humanoid's feet, gait and terminations are gone, the URDF's derived ones in their place
+    assert config.feet == derived["feet"] == ["l_shin", "r_shin"]
+    assert set(config.gait.feet) == set(derived["feet"]) and "left_knee" not in config.gait.joints
+    assert config.termination.contact_links == derived["termination"]["contact_links"]
+    assert config.default_angles == derived["default_angles"]
+    assert config.rewards.scales["gait_contact"] == RewardConfig().scales["gait_contact"]
     # what is not about the robot stays: the terrain, randomization and the given command
     assert config.terrain.max_step == 0.08 and config.domain_rand.variants == 8
     assert config.commands.forward_velocity == 0.3
