@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Trains one DEMOS run to its budget, or resumes it where a stopped session left it; a finished
-# run (plots/learning_curve.png) is left alone. Appends "RUN STEPS SECONDS" to COSTS (a TSV)
-# when it trained.
+# Trains one run (DEMOS, or ALGO=ppo / mappo) to its budget, or resumes it where a stopped
+# session left it; a finished run (plots/learning_curve.png) is left alone. Appends "RUN STEPS
+# SECONDS" to COSTS (a TSV) when it trained.
 #
 #   benchmarks/train_or_resume.sh RUN ENV SEED STEPS COSTS [KEY=VALUE ...]
 #
@@ -19,7 +19,7 @@ start=$(date +%s)
 if [[ -f "$run/checkpoints/last.pt" ]]; then
     mademos train --resume "$run" --set runner.progress=false
 else
-    mademos train --algo demos --env "$env" --seed "$seed" --steps "$steps" --run-dir "$run" \
+    mademos train --algo "${ALGO:-demos}" --env "$env" --seed "$seed" --steps "$steps" --run-dir "$run" \
         "${sets[@]}"
 fi
 printf '%s\t%s\t%s\n' "$run" "$steps" "$(($(date +%s) - start))" >>"$costs"

@@ -26,6 +26,8 @@ from mademos.robot.branches import depth_first
 from mademos.robot.urdf import ACTUATED_TYPES, UrdfWarning, repaired_inertial, summarized_repairs
 
 MUJOCO_MESH_FORMATS = (".stl", ".obj", ".msh")  # MuJoCo reads only binary STL
+MUJOCO_MAX_FACES = 200_000  # MuJoCo refuses a mesh with more
+DRAWN_FACES = 50_000  # a visual mesh's budget: cameras draw it, often in software (Mesa)
 # Bodies take their inertia from the URDF, but MuJoCo still computes each mesh's own (to frame
 # it) and refuses a flat or open mesh's volume; its surface works for every mesh.
 MESH_INERTIA = mujoco.mjtMeshInertia.mjMESH_INERTIA_SHELL
@@ -39,6 +41,9 @@ GROUND_BITS = (1, 0)  # (contype, conaffinity)
 ROBOT_BITS = (0, 1)
 ROBOT_SELF_BITS = (2, 3)
 CONTACT_FOUND = 1 << int(mujoco.mjtConDataField.mjCONDATA_FOUND)
+# geom groups: cameras and viewers draw 0-2; collision geoms move to 3 (hidden) when visuals show
+VISUAL_GROUP, HIDDEN_GROUP = 1, 3
+VISUAL_RGBA = (0.7, 0.7, 0.72, 1.0)
 GROUND_CONTACTS = ("all", "feet")
 
 
@@ -78,6 +83,8 @@ class BuilderConfig:
             alone; the other links pass through it, and its `collision` reward never fires).
         motor_gains: motor -> its own gains, where they differ from kp, kd and armature (a
             robot without the paper's gains: `envs/motor_gains.py` derives them).
+        visual_meshes: also draw the URDF's visual geometry (no physics: it collides with
+            nothing), hiding the collision geometry from cameras; for videos and viewers.
     """
 
     kp: float = 40.0
@@ -93,6 +100,7 @@ class BuilderConfig:
     line_search_iterations: int = 50
     ground_contact: str = "all"
     motor_gains: dict[str, MotorGains] = field(default_factory=dict)
+    visual_meshes: bool = False
 
     def __post_init__(self):
         if self.solver_iterations < 1 or self.line_search_iterations < 1:
@@ -335,21 +343,32 @@ def _add_inertial_and_geoms(
     bits = ROBOT_SELF_BITS if config.self_collision else ROBOT_BITS
     if config.ground_contact == "feet" and link.name not in robot.feet:
         bits = (bits[0], bits[1] & ~GROUND_BITS[0])  # the ground's contype bit: not this link
+    drawn = config.visual_meshes and any(link.visuals for link in robot.urdf.robot.links)
     for index, collision in enumerate(link.collisions):
-        _add_geom(robot, link.name, index, collision, body, bits, config, meshes)
+        geom = _add_geom(robot, link.name, index, collision, body, config, meshes)
+        geom.contype, geom.conaffinity = bits
+        geom.friction = [config.friction, 0.005, 0.0001]
+        geom.rgba = [0.8, 0.45, 0.2, 1]
+        if drawn:
+            geom.group = HIDDEN_GROUP
+    for index, visual in enumerate(link.visuals if drawn else []):
+        geom = _add_geom(robot, link.name, index, visual, body, config, meshes, "visual")
+        geom.contype = geom.conaffinity = 0
+        geom.group = VISUAL_GROUP
+        color = visual.material.color if visual.material is not None else None
+        geom.rgba = VISUAL_RGBA if color is None else np.asarray(color.rgba, dtype=float)
 
 
-def _add_geom(robot, link_name, index, collision, body, bits, config, meshes) -> None:
-    geometry = collision.geometry
-    frame = _origin(collision.origin)
+def _add_geom(
+    robot, link_name, index, element, body, config, meshes, role="collision"
+) -> mujoco.MjsGeom:
+    """A geom for a URDF `<collision>` or `<visual>` element (its shape and place)."""
+    geometry = element.geometry
+    if geometry is None:
+        raise UrdfError(robot.path, f"link '{link_name}' has a {role} with no geometry")
+    frame = _origin(element.origin)
     geom = body.add_geom(
-        name=f"{link_name}_collision_{index}",
-        pos=frame[:3, 3],
-        quat=_quat(frame[:3, :3]),
-        contype=bits[0],
-        conaffinity=bits[1],
-        friction=[config.friction, 0.005, 0.0001],
-        rgba=[0.8, 0.45, 0.2, 1],
+        name=f"{link_name}_{role}_{index}", pos=frame[:3, 3], quat=_quat(frame[:3, :3])
     )
     if geometry.box is not None:
         geom.type = mujoco.mjtGeom.mjGEOM_BOX
@@ -358,14 +377,16 @@ def _add_geom(robot, link_name, index, collision, body, bits, config, meshes) ->
         geom.type = mujoco.mjtGeom.mjGEOM_SPHERE
         geom.size = [geometry.sphere.radius, 0, 0]
     elif geometry.cylinder is not None:
-        capsule = config.cylinders_as_capsules
+        capsule = config.cylinders_as_capsules and role == "collision"
         geom.type = mujoco.mjtGeom.mjGEOM_CAPSULE if capsule else mujoco.mjtGeom.mjGEOM_CYLINDER
         geom.size = [geometry.cylinder.radius, geometry.cylinder.length / 2, 0]
     elif geometry.mesh is not None:
         geom.type = mujoco.mjtGeom.mjGEOM_MESH
-        geom.meshname = meshes.add(link_name, geometry.mesh)
+        budget = DRAWN_FACES if role == "visual" else MUJOCO_MAX_FACES
+        geom.meshname = meshes.add(link_name, geometry.mesh, budget)
     else:
-        raise UrdfError(robot.path, f"link '{link_name}' has a collision with no geometry")
+        raise UrdfError(robot.path, f"link '{link_name}' has a {role} with no geometry")
+    return geom
 
 
 def _add_actuator(
@@ -426,13 +447,18 @@ def _add_sensors(spec: mujoco.MjSpec, robot: Robot) -> None:
             )
 
 
+def colliding_geoms(model: mujoco.MjModel) -> np.ndarray:
+    """[ngeom] whether each geom is a robot's (not the world's) and collides (not a visual)."""
+    return (model.geom_bodyid > 0) & ((model.geom_contype != 0) | (model.geom_conaffinity != 0))
+
+
 def _standing_height(model: mujoco.MjModel, robot: Robot) -> float:
     """Root height that puts the lowest robot geom point of the standing pose at z = 0."""
     data = mujoco.MjData(model)
     data.qpos[:] = standing_qpos(model, robot, 0.0)
     mujoco.mj_kinematics(model, data)
     base = model.body(robot.root).id
-    robot_geoms = (model.geom_bodyid > 0) & (model.body_rootid[model.geom_bodyid] == base)
+    robot_geoms = colliding_geoms(model) & (model.body_rootid[model.geom_bodyid] == base)
     centers = model.geom_aabb[:, :3]
     halves = model.geom_aabb[:, 3:]
     lowest = np.inf
@@ -446,40 +472,45 @@ def _standing_height(model: mujoco.MjModel, robot: Robot) -> float:
 
 
 class _MeshLibrary:
-    """Adds each mesh (file and scale) to the spec once, converting formats MuJoCo cannot read."""
+    """Adds each mesh (file, scale and face budget) to the spec once, converting formats MuJoCo
+    cannot read and decimating meshes over the budget."""
 
     def __init__(self, spec: mujoco.MjSpec, robot: Robot):
         self.spec, self.robot = spec, robot
         self.names: dict[tuple, str] = {}
 
-    def add(self, link: str, mesh: yourdfpy.Mesh) -> str:
+    def add(self, link: str, mesh: yourdfpy.Mesh, max_faces: int = MUJOCO_MAX_FACES) -> str:
         """Returns the spec's name for the mesh, adding it on first use."""
         scale = np.ones(3) * (1.0 if mesh.scale is None else np.asarray(mesh.scale, dtype=float))
-        key = (mesh.filename, *scale.tolist())
+        key = (mesh.filename, *scale.tolist(), max_faces)
         if key in self.names:
             return self.names[key]
         path = self.robot.mesh_paths[mesh.filename]
         name = f"mesh{len(self.names)}_{path.stem}"
         self.names[key] = name
         suffix = path.suffix.lower()
-        ascii_stl = suffix == ".stl" and not _is_binary_stl(path)
-        if suffix in MUJOCO_MESH_FORMATS and not ascii_stl:
+        faces = _binary_stl_faces(path) if suffix == ".stl" else None
+        ascii_stl = suffix == ".stl" and faces is None
+        if suffix in MUJOCO_MESH_FORMATS and not ascii_stl and (faces or 0) <= max_faces:
             self.spec.add_mesh(name=name, file=str(path), scale=scale, inertia=MESH_INERTIA)
             return name
         try:
-            data = trimesh.load(str(path), force="mesh").export(file_type="stl")
+            loaded = trimesh.load(str(path), force="mesh")
+            kind = "ASCII STL" if ascii_stl else path.suffix
+            message = f"uses {kind} mesh '{path.name}'; converted to binary STL"
+            repair = f"{kind} meshes converted to binary STL"
+            if len(loaded.faces) > max_faces:
+                message = f"uses mesh '{path.name}' of {len(loaded.faces):,} faces; decimated"
+                repair = f"meshes over {max_faces:,} faces decimated to that"
+                loaded.merge_vertices()  # decimation needs shared vertices (DAE has none)
+                loaded = loaded.simplify_quadric_decimation(face_count=max_faces)
+            data = loaded.export(file_type="stl")
         except Exception as err:
             raise UrdfError(
                 self.robot.path, f"link '{link}' uses mesh '{path}', which cannot be read: {err}"
             ) from None
         warnings.warn(
-            UrdfWarning(
-                f"{self.robot.path}: link '{link}' uses "
-                f"{'ASCII STL' if ascii_stl else path.suffix} mesh '{path.name}'; "
-                "converted to binary STL",
-                f"{'ASCII STL' if ascii_stl else path.suffix} meshes converted to binary STL",
-                path.name,
-            ),
+            UrdfWarning(f"{self.robot.path}: link '{link}' {message}", repair, path.name),
             stacklevel=2,
         )
         self.spec.assets = {**self.spec.assets, f"{name}.stl": data}
@@ -487,14 +518,16 @@ class _MeshLibrary:
         return name
 
 
-def _is_binary_stl(path: Path) -> bool:
-    """A binary STL is an 80-byte header, a triangle count n and 50 bytes per triangle (an
-    ASCII STL starts with `solid`, but so may a binary header, hence the size check)."""
+def _binary_stl_faces(path: Path) -> int | None:
+    """The triangle count of a binary STL, None for an ASCII one: a binary STL is an 80-byte
+    header, a triangle count n and 50 bytes per triangle (an ASCII STL starts with `solid`,
+    but so may a binary header, hence the size check)."""
     with path.open("rb") as file:
         head = file.read(84)
     if len(head) < 84:
-        return False
-    return path.stat().st_size == 84 + 50 * int.from_bytes(head[80:84], "little")
+        return None
+    count = int.from_bytes(head[80:84], "little")
+    return count if path.stat().st_size == 84 + 50 * count else None
 
 
 def _urdf_damping(joint: yourdfpy.Joint) -> float:

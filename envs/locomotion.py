@@ -155,7 +155,13 @@ class LocomotionEnv(SharedEnvHooks, SavedState, BreakableMotors, gym.vector.Vect
         ground = self.terrain.add_to_spec if self.terrain is not None else add_plane
         held = config.held_object
         scene = ObjectInHands(held, self.robot) if held is not None else None
-        self.model = build_model(self.robot, config.sim, ground, extra=scene)
+        # a camera draws the URDF's visual meshes; the physics is the same either way
+        sim = (
+            config.sim
+            if render_mode is None
+            else dataclasses.replace(config.sim, visual_meshes=True)
+        )
+        self.model = build_model(self.robot, sim, ground, extra=scene)
         self._setup_model_views()
         self.posture = scene.posture if scene is not None else {}
         self.start_pose = self.default_pose.copy()

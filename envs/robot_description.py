@@ -34,7 +34,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from mademos.envs.builder import BuilderConfig, build_model, build_spec
+from mademos.envs.builder import BuilderConfig, build_model, build_spec, colliding_geoms
 from mademos.envs.derived_gait import derive_gait
 from mademos.envs.motor_gains import derive_gains, motor_loads
 from mademos.envs.standing_check import SECONDS, stiffen_until_standing
@@ -249,12 +249,13 @@ def _check_feet_lowest(model: mujoco.MjModel, robot: Robot, pose: StandingPose) 
     """A UrdfError when a link that is not a foot reaches below the feet in the pose."""
     kinematics = PoseKinematics(model, robot)
     kinematics.set(pose.angles)
-    feet = {model.body(leg.foot).id for leg in pose.legs}
+    feet = np.isin(model.geom_bodyid, [model.body(leg.foot).id for leg in pose.legs])
+    colliding = colliding_geoms(model)
     lowest_foot = min(
         geom_low_points(model, kinematics.data, g)[:, 2].min()
-        for g in np.flatnonzero(np.isin(model.geom_bodyid, list(feet)))
+        for g in np.flatnonzero(colliding & feet)
     )
-    for geom in np.flatnonzero((model.geom_bodyid > 0) & ~np.isin(model.geom_bodyid, list(feet))):
+    for geom in np.flatnonzero(colliding & ~feet):
         low = geom_low_points(model, kinematics.data, geom)[:, 2].min()
         if low < lowest_foot - GROUND_REACH - CONTACT_TOLERANCE:
             link = model.body(model.geom_bodyid[geom]).name

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from mademos.envs.builder import colliding_geoms
 from mademos.errors import UrdfError
 from mademos.robot import Robot
 
@@ -150,7 +151,7 @@ def geom_low_points(model: mujoco.MjModel, data: mujoco.MjData, geom: int) -> np
 def body_low_points(pose: PoseKinematics, link: str) -> np.ndarray:
     """The lowest points [P, 3] in the world of a link's collision geometry."""
     model = pose.model
-    geoms = np.flatnonzero(model.geom_bodyid == model.body(link).id)
+    geoms = np.flatnonzero(colliding_geoms(model) & (model.geom_bodyid == model.body(link).id))
     if not len(geoms):
         return np.zeros((0, 3))
     points = np.concatenate([geom_low_points(model, pose.data, g) for g in geoms])
@@ -166,7 +167,7 @@ def find_legs(
     pose.set({m: 0.0 for m in robot.motors})
     straight = {leg: _reach(pose, robot, leg) for leg in robot.branches}
     pose.set(zero_angles(robot))
-    robot_geoms = model.geom_bodyid > 0
+    robot_geoms = colliding_geoms(model)
     low = np.concatenate(
         [geom_low_points(model, pose.data, g) for g in np.flatnonzero(robot_geoms)]
     )

@@ -59,7 +59,7 @@ def watch(run: LoadedRun, seed: int = EVAL_SEED, seconds: float | None = None) -
     closes (or `seconds` pass)."""
     import mujoco.viewer
 
-    env = run.make_env(1, view="agents", sim={"nthread": 1})
+    env = run.make_env(1, view="agents", sim={"nthread": 1, "visual_meshes": True})
     robots = env.env
     steering = Steering(robots.commands) if robots.commands.config.random else None
     if steering is not None:

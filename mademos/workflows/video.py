@@ -54,7 +54,8 @@ def render_run(
     run = load_run(run_dir, checkpoint)
     if task is not None:
         env_overrides = merge(env_overrides, task_overrides(task, run))
-    env = run.make_env(robots, view="agents", **env_overrides)
+    drawn = merge(env_overrides, {"sim": {"visual_meshes": True}})  # the URDF's own meshes
+    env = run.make_env(robots, view="agents", **drawn)
     policy = run.policy if task is None else composed_for_task(run, env)
     camera = RobotCamera(env.env.model)
     try:
