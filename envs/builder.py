@@ -45,6 +45,7 @@ CONTACT_FOUND = 1 << int(mujoco.mjtConDataField.mjCONDATA_FOUND)
 VISUAL_GROUP, HIDDEN_GROUP = 1, 3
 VISUAL_RGBA = (0.7, 0.7, 0.72, 1.0)
 GROUND_CONTACTS = ("all", "feet")
+MESH_COLLISIONS = ("mesh", "capsule")
 
 
 @dataclass
@@ -83,6 +84,8 @@ class BuilderConfig:
             alone; the other links pass through it, and its `collision` reward never fires).
         motor_gains: motor -> its own gains, where they differ from kp, kd and armature (a
             robot without the paper's gains: `envs/motor_gains.py` derives them).
+        mesh_collisions: `mesh`, collision meshes as they are (convex hulls), or `capsule`,
+            each fitted with a capsule, but the feet's (much cheaper against a heightfield).
         visual_meshes: also draw the URDF's visual geometry (no physics: it collides with
             nothing), hiding the collision geometry from cameras; for videos and viewers.
     """
@@ -100,6 +103,7 @@ class BuilderConfig:
     line_search_iterations: int = 50
     ground_contact: str = "all"
     motor_gains: dict[str, MotorGains] = field(default_factory=dict)
+    mesh_collisions: str = "mesh"
     visual_meshes: bool = False
 
     def __post_init__(self):
@@ -109,6 +113,11 @@ class BuilderConfig:
             raise ValueError(
                 f"ground_contact must be one of {', '.join(GROUND_CONTACTS)}, "
                 f"got '{self.ground_contact}'"
+            )
+        if self.mesh_collisions not in MESH_COLLISIONS:
+            raise ValueError(
+                f"mesh_collisions must be one of {', '.join(MESH_COLLISIONS)}, "
+                f"got '{self.mesh_collisions}'"
             )
         for motor, gains in self.motor_gains.items():
             given = [v for v in (gains.kp, gains.kd, gains.armature) if v is not None]
@@ -346,6 +355,9 @@ def _add_inertial_and_geoms(
     drawn = config.visual_meshes and any(link.visuals for link in robot.urdf.robot.links)
     for index, collision in enumerate(link.collisions):
         geom = _add_geom(robot, link.name, index, collision, body, config, meshes)
+        fitted = config.mesh_collisions == "capsule" and link.name not in robot.feet
+        if fitted and collision.geometry.mesh is not None:
+            geom.type = mujoco.mjtGeom.mjGEOM_CAPSULE  # MuJoCo fits it to the mesh
         geom.contype, geom.conaffinity = bits
         geom.friction = [config.friction, 0.005, 0.0001]
         geom.rgba = [0.8, 0.45, 0.2, 1]

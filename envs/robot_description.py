@@ -15,6 +15,10 @@ more, the bundled quadruped):
 - the base height below which it has fallen, a fraction of its standing height;
 - the added mass of domain randomization times m / m_bundled, the pushes by speed.
 
+Collision meshes become capsules fitted to them (the feet keep their own shapes): a mesh
+against a heightfield costs many times a capsule, and a link's exact shape only matters where
+it touches the ground, at the feet. Videos still draw the URDF's visual meshes.
+
 Terminations: a robot is down when a body link touches the ground (the root and the links that
 only shared motors or none move: base, pelvis, torso, head), when its base is below
 `FALLEN_HEIGHT` of its standing height, or when it tilts more than the env's `max_tilt`. The
@@ -104,7 +108,7 @@ KINDS = {
         0.5,
     ),
 }
-HEIGHTS = ("min_step", "max_step", "min_rough", "max_rough")
+SCALED = ("min_step", "max_step", "min_rough", "max_rough")  # terrain heights [m]
 
 
 def kind_of(legs: int) -> Kind:
@@ -163,7 +167,7 @@ def _mtime(robot: str) -> float:
 @functools.lru_cache(maxsize=16)
 def _describe(robot_name, _mtime, timestep, drop_height, feet, branches, terrain):
     robot = Robot.resolve(robot_name, branches=None if branches is None else dict(branches))
-    model = build_spec(robot, BuilderConfig(armature=0.0, timestep=timestep)).compile()
+    model = build_spec(robot, _builder(armature=0.0, timestep=timestep)).compile()
     pose = derive_standing_pose(model, robot, feet)
     _check_feet_lowest(model, robot, pose)
     loads = motor_loads(model, robot, pose)
@@ -176,7 +180,7 @@ def _describe(robot_name, _mtime, timestep, drop_height, feet, branches, terrain
     )
     gains, stiffening, standing = stiffen_until_standing(
         lambda times: derive_gains(loads, timestep, times),
-        lambda gains: build_model(posed, BuilderConfig(timestep=timestep, motor_gains=gains)),
+        lambda gains: build_model(posed, _builder(timestep=timestep, motor_gains=gains)),
         lambda model: np.array([model.jnt_qposadr[model.joint(m).id] for m in posed.motors]),
     )
     if not standing.stands:
@@ -201,9 +205,10 @@ def _describe(robot_name, _mtime, timestep, drop_height, feet, branches, terrain
         "default_angles": {m: round(a, 4) for m, a in pose.angles.items()},
         "base_height": round(base_height, 4),
         "sim": {
+            "mesh_collisions": MESH_COLLISIONS,
             "motor_gains": {
                 m: {"kp": g.kp, "kd": g.kd, "armature": g.armature} for m, g in gains.items()
-            }
+            },
         },
         "gait": gait,
         "commands": {"forward_velocity": _round(kind.forward_velocity * np.sqrt(size))},
@@ -224,7 +229,7 @@ def _describe(robot_name, _mtime, timestep, drop_height, feet, branches, terrain
     }
     if terrain:
         described["terrain"] = {
-            key: _round(value * size) if key in HEIGHTS else value
+            key: _round(value * size) if key in SCALED else value
             for key, value in kind.terrain.items()
         }
     legs = [f"{leg.branch} (foot {leg.foot}, {leg.length:.3f} m)" for leg in pose.legs]
@@ -243,6 +248,13 @@ def _describe(robot_name, _mtime, timestep, drop_height, feet, branches, terrain
         ),
     ]
     return described, tuple(notes)
+
+
+MESH_COLLISIONS = "capsule"
+
+
+def _builder(**settings) -> BuilderConfig:
+    return BuilderConfig(mesh_collisions=MESH_COLLISIONS, **settings)
 
 
 def _check_feet_lowest(model: mujoco.MjModel, robot: Robot, pose: StandingPose) -> None:

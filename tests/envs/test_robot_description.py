@@ -3,10 +3,12 @@ episode, and a user's YAML overrides exactly what it names."""
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 import pytest
 
 from mademos.config import difference, dotted, to_dict
+from mademos.envs.builder import HIDDEN_GROUP, VISUAL_GROUP
 from mademos.envs.registry import env_config, make
 from mademos.envs.robot_description import KINDS, describe
 from mademos.envs.standing_pose import find_legs
@@ -127,3 +129,16 @@ def test_the_kinds_are_measured_off_the_bundled_robots(legs, bundled):
     assert config.domain_rand.push_velocity == kind.push_velocity
     terrain = to_dict(config.terrain)
     assert {key: terrain[key] for key in kind.terrain} == kind.terrain
+
+
+def test_collision_meshes_become_capsules_while_cameras_draw_the_meshes():
+    needs_real_robots()
+    env = make("g1_flat", num_envs=1, seed=0, render_mode="rgb_array")
+    model = env.model
+    colliding = (model.geom_contype != 0) | (model.geom_conaffinity != 0)
+    mesh = model.geom_type == mujoco.mjtGeom.mjGEOM_MESH
+    assert not (colliding & mesh).any() and (colliding & (model.geom_bodyid > 0)).sum() > 20
+    drawn = mesh & ~colliding & (model.geom_group == VISUAL_GROUP)
+    assert drawn.sum() >= 24
+    assert set(model.geom_group[colliding & (model.geom_bodyid > 0)]) == {HIDDEN_GROUP}
+    env.close()

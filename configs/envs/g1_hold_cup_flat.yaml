@@ -1,0 +1,3 @@
+# g1_hold_cup on flat ground.
+extends: g1_hold_cup
+terrain: null
