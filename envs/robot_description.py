@@ -129,7 +129,8 @@ def describe(
     Args:
         timestep: the physics step the gains must be stable at [s].
         drop_height: clearance [m] of the feet above the ground at the start.
-        feet, branches: the user's, where given (they decide which branches are legs).
+        feet: the user's feet, where given (they decide which branches are legs).
+        branches: the user's branch division, where given.
         terrain: include the terrain's scaled heights.
 
     Returns:

@@ -19,6 +19,13 @@ def add(commands: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> None:
     """Lists the registered envs: robot, ground, branches and the agents' sizes."""
+    arguments.print_result(args, env_rows(), _table)
+
+
+def env_rows() -> list[dict]:
+    """One row per registered env: robot, terrain or not, motors, global observation size,
+    target velocity, held object, and each branch's observation and motor counts (the docs'
+    envs page is drawn from these too)."""
     from mademos.envs.observations import ObservationLayout
     from mademos.envs.registry import env_config, registered
     from mademos.robot import Robot
@@ -37,13 +44,15 @@ def run(args: argparse.Namespace) -> None:
                 "terrain": config.terrain is not None,
                 "motors": robot.num_motors,
                 "global_obs": layout.global_dim,
+                "target_velocity": config.commands.forward_velocity,
+                "held_object": None if config.held_object is None else config.held_object.name,
                 "branches": {
                     branch: {"obs": len(layout.branch_index[branch]), "motors": len(joints)}
                     for branch, joints in robot.branches.items()
                 },
             }
         )
-    arguments.print_result(args, rows, _table)
+    return rows
 
 
 def _table(rows: list[dict]) -> str:
