@@ -77,7 +77,7 @@ def test_registered_envs():
         f"humanoid_{task}{ground}"
         for task in ("move_box", "move_stick", "hold_cup")
         for ground in ("", "_flat")
-    ]
+    ] + ["g1_hold_cup", "g1_hold_cup_flat"]
     assert registered() == sorted(walking + tasks)
 
 
