@@ -46,6 +46,10 @@ VISUAL_GROUP, HIDDEN_GROUP = 1, 3
 VISUAL_RGBA = (0.7, 0.7, 0.72, 1.0)
 GROUND_CONTACTS = ("all", "feet")
 MESH_COLLISIONS = ("mesh", "capsule")
+INTEGRATORS = {
+    "euler": mujoco.mjtIntegrator.mjINT_EULER,
+    "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+}
 
 
 @dataclass
@@ -86,6 +90,9 @@ class BuilderConfig:
             robot without the paper's gains: `envs/motor_gains.py` derives them).
         mesh_collisions: `mesh`, collision meshes as they are (convex hulls), or `capsule`,
             each fitted with a capsule, but the feet's (much cheaper against a heightfield).
+        integrator: MuJoCo's `euler` (its default) or `implicitfast`, which integrates the
+            actuators' damping implicitly, so that a stiff robot's kd stays stable at the
+            timestep.
         visual_meshes: also draw the URDF's visual geometry (no physics: it collides with
             nothing), hiding the collision geometry from cameras; for videos and viewers.
     """
@@ -104,6 +111,7 @@ class BuilderConfig:
     ground_contact: str = "all"
     motor_gains: dict[str, MotorGains] = field(default_factory=dict)
     mesh_collisions: str = "mesh"
+    integrator: str = "euler"
     visual_meshes: bool = False
 
     def __post_init__(self):
@@ -113,6 +121,10 @@ class BuilderConfig:
             raise ValueError(
                 f"ground_contact must be one of {', '.join(GROUND_CONTACTS)}, "
                 f"got '{self.ground_contact}'"
+            )
+        if self.integrator not in INTEGRATORS:
+            raise ValueError(
+                f"integrator must be one of {', '.join(INTEGRATORS)}, got '{self.integrator}'"
             )
         if self.mesh_collisions not in MESH_COLLISIONS:
             raise ValueError(
@@ -199,6 +211,7 @@ def _robot_spec(robot: Robot, config: BuilderConfig, add_ground) -> mujoco.MjSpe
     spec.option.timestep = config.timestep
     spec.option.iterations = config.solver_iterations
     spec.option.ls_iterations = config.line_search_iterations
+    spec.option.integrator = INTEGRATORS[config.integrator]
     spec.compiler.degree = False
     spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_FALSE
     spec.worldbody.add_light(

@@ -4,7 +4,8 @@ The gains rule (`motor_gains`) reads each joint's load off one pose; a real robo
 chains (both feet on the ground, a torso balanced over two hips) make some joints carry more
 than that reading. So the derived gains are checked in simulation, and stiffened together by
 `STIFFENING` until the robot stands: `SECONDS` of zero actions from the standing pose (and from
-a pose `NOISE` off it) leave it upright with its base at `MIN_HEIGHT` of the start or higher.
+`NOISY_STARTS` poses up to `NOISE` off it, as an env's resets are) leave it upright with its
+base at `MIN_HEIGHT` of the start or higher.
 """
 
 from __future__ import annotations
@@ -20,7 +21,8 @@ from mademos.envs.builder import MotorGains
 SECONDS = 5.0
 MIN_HEIGHT = 0.9  # of the starting base height
 MAX_TILT = 0.3  # rad
-NOISE = 0.05  # rad on every motor in the second start
+NOISE = 0.05  # rad, at most, on every motor in the noisy starts (the envs' init noise)
+NOISY_STARTS = 3
 STIFFENING = 1.5
 MAX_TRIES = 6
 
@@ -40,10 +42,11 @@ class StandingResult:
 
 def stand_still(model: mujoco.MjModel, motor_qpos: np.ndarray, seconds: float = SECONDS):
     """Simulates the home keyframe with the controls at their home values, once from the
-    keyframe and once with every motor `NOISE` off it; the `StandingResult`."""
+    keyframe and `NOISY_STARTS` times with every motor up to `NOISE` off it; the
+    `StandingResult`."""
     ratios, tilts = [], []
     rng = np.random.default_rng(0)
-    for noise in (0.0, NOISE):
+    for noise in (0.0, *[NOISE] * NOISY_STARTS):
         data = mujoco.MjData(model)
         mujoco.mj_resetDataKeyframe(model, data, 0)
         data.qpos[motor_qpos] += rng.uniform(-noise, noise, len(motor_qpos))

@@ -28,8 +28,10 @@ def shipped(finished_run, tmp_path, monkeypatch):
 def test_a_shipped_policy_acts_as_its_run_within_the_tolerance(shipped, finished_run):
     folder, record = shipped
     assert record["storage"] == "float16" and record["float16_max_action_difference"] <= 1e-3
-    assert json.loads((folder / "made.json").read_text())["command"] == "mademos train ..."
+    made = json.loads((folder / "made.json").read_text())
     source = finished_run("demos")
+    assert made["command"] == "mademos train ..." and "source" not in made  # no machine's path
+    assert made["commit"] == load_run(source).config.record.git_commit
     shipped_size = (folder / "checkpoints" / "last.pt").stat().st_size
     assert shipped_size < (source / "checkpoints" / "last.pt").stat().st_size / 4
     original, loaded = load_run(source), load_run("pretrained:tiny")
@@ -111,3 +113,10 @@ def test_play_writes_the_shipped_humanoid_headless(tmp_path, monkeypatch, capsys
     out = tmp_path / "walk.mp4"
     assert main(["play", "humanoid_terrain", "--out", str(out), "--seconds", "0.5"]) == 0
     assert out.stat().st_size > 0 and str(out) in capsys.readouterr().out
+
+
+def test_the_shipped_policies_name_their_command_and_commit_not_a_path():
+    for made in sorted(pretrained.FOLDER.glob("*/made.json")):
+        record = json.loads(made.read_text())
+        assert record["command"].startswith("mademos train") and len(record["commit"]) >= 40
+        assert "/work" not in made.read_text() and "session" not in made.read_text()

@@ -57,7 +57,8 @@ def ship(
     }
     checkpoints.save_atomic(payload, files.checkpoint("last"))
     record = {
-        "source": str(Path(source).resolve()),
+        # the commit that trained it, from the run's record (a path would name one machine)
+        "commit": run.config.record.git_commit,
         "checkpoint": checkpoint,
         **run.checkpoint,
         "storage": "float16" if kept is half else "float32",
