@@ -48,7 +48,11 @@ nav:
   - Scaling out: scaling.md
   - CLI: cli.md
   - Python API: api.md
-  - Experiments: RESULTS.md
+  - Experiments:
+      - The paper's claims: RESULTS.md
+      - "Claim 1: DEMOS as PPO": results/claim-1.md
+      - "Claim 4: broken motors": results/claim-4.md
+      - "Claim 5: transfer": results/claim-5.md
   - Benchmarks: BENCHMARKS.md
   - Development:
       - Layout: layout.md
