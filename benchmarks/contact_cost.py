@@ -1,5 +1,4 @@
-"""What the terrain's contacts cost, and what the cheaper choices do to a walking policy
-(issue 32).
+"""What the terrain's contacts cost, and what the cheaper choices do to a walking policy.
 
 For each variant of the run's env (solver iterations, which links touch the ground, the
 heightfield's resolution, the physics step), drives the run's deterministic policy in it:

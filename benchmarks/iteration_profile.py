@@ -1,4 +1,4 @@
-"""Where one training iteration goes, stage by stage (issue 32): wall seconds per iteration of
+"""Where one training iteration goes, stage by stage: wall seconds per iteration of
 the physics, the task kernel (rewards, observations, falls), the rest of the env step
 (resets, curriculum, pushes), the multi-agent view, the policy's step, the rollout storage,
 the critic's pass and GAE, the PPO update and the metrics row.

@@ -6,11 +6,11 @@
 # only in a copy of the repo whose editable install is that copy, never in a checkout that
 # others are testing in:
 #
-#   git worktree add /work/mut HEAD
-#   python3 -m venv /work/venv-mut && . /work/venv-mut/bin/activate
-#   pip install torch==2.13.0 && pip install -e '/work/mut[test]' && pip install cosmic-ray
-#   cd /work/mut && benchmarks/mutation.sh            # all six modules
-#   cd /work/mut && benchmarks/mutation.sh demos ppo  # some of them
+#   git worktree add ../mut HEAD
+#   python3 -m venv ../venv-mut && . ../venv-mut/bin/activate
+#   pip install torch==2.13.0 && pip install -e '../mut[test]' && pip install cosmic-ray
+#   cd ../mut && benchmarks/mutation.sh            # all six modules
+#   cd ../mut && benchmarks/mutation.sh demos ppo  # some of them
 #
 # MUTATION_MINUTES=N stops each module's run after N minutes (default: run every mutant).
 # cosmic-ray runs the pending mutants in random order, so a stopped run has tested a uniform

@@ -1,4 +1,4 @@
-"""What Ray costs `mademos compare` per run (issue 36): the same small runs trained by the
+"""What Ray costs `mademos compare` per run: the same small runs trained by the
 serial launcher and as Ray tasks on a local instance, each run's wall time from its own
 directory's timestamps and the whole launch's.
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The real robots' training runs (issue 46), in two lanes side by side on a 2-core machine
+# The real robots' training runs, in two lanes side by side on a 2-core machine
 # (one torch thread and one simulation thread each), every run resumable: run this again after
 # a stop and each lane goes on where it was. Costs go to RUNS/costs.tsv.
 #

@@ -1,7 +1,7 @@
-"""Zero actions for 5 s on the derived standing pose, 8 robots of each real robot (issue 46's
-test, as `tests/envs/test_robot_description.py` runs it for go1, g1 and b1_z1): how many stay
-up (not terminated, base at >= 80% of its spawn height, upright), the base height at the end
-against the spawn height, and the stiffening the standing check needed.
+"""Zero actions for 5 s on the derived standing pose, 8 robots of each real robot (the
+standing test, as `tests/envs/test_robot_description.py` runs it for go1, g1 and b1_z1): how
+many stay up (not terminated, base at >= 80% of its spawn height, upright), the base height at
+the end against the spawn height, and the stiffening the standing check needed.
 
     python benchmarks/real_robots_stand.py [--zero-pose] [NAME ...]   # default: every real robot
 

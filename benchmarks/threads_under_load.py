@@ -1,4 +1,4 @@
-"""Training speed beside other work (issue 34): seconds per iteration of a training run with
+"""Training speed beside other work: seconds per iteration of a training run with
 each thread setting, alone and beside one or two processes that spin on a core each.
 
     python benchmarks/threads_under_load.py [--env humanoid_terrain] [--robots 512,16]
@@ -12,7 +12,7 @@ Settings:
 - `defaults`: mademos's, OMP_WAIT_POLICY=PASSIVE (set by `import mademos`) and torch's
   default threads (one for a minibatch under 1,024 samples);
 - `2 threads`: `runner.torch_threads=2` with OpenMP's default (spinning) wait, mademos's
-  defaults before issue 34 on a 2-core machine;
+  defaults before threads were shared out, on a 2-core machine;
 - `1 thread`: `runner.torch_threads=1`, spinning.
 
 Prints a markdown table per robot count. Keep the machine otherwise idle.

@@ -1,5 +1,5 @@
 """When does a run first walk? Evaluates every saved checkpoint of each run and reports the
-env steps and the training minutes to the first one that walks (issue 32).
+env steps and the training minutes to the first one that walks.
 
 Each checkpoint: the deterministic policy, 64 robots, one 20 s episode, seed 1, on the
 curriculum's starting rows, and again all on row 9 (the hardest). A checkpoint walks when,
@@ -37,7 +37,7 @@ from mademos.workflows.evaluation import evaluate
 ROBOTS, SEED, HARDEST_ROW = 64, 1, 9
 WALKS_VELOCITY, WALKS_UPRIGHT = 0.9, 63 / 64
 PAUSED = 10.0
-STRICT_VELOCITY = 0.95  # issue 32's bar for the main job's final policy
+STRICT_VELOCITY = 0.95  # the bar for the main job's final policy
 
 
 def training_minutes(run: Path) -> dict[int, float]:

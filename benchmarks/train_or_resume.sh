@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Trains one run (DEMOS, or ALGO=ppo / mappo) to its budget, or resumes it where a stopped
-# session left it; a finished run (plots/learning_curve.png) is left alone. Appends "RUN STEPS
+# run left it; a finished run (plots/learning_curve.png) is left alone. Appends "RUN STEPS
 # SECONDS" to COSTS (a TSV) when it trained.
 #
 #   benchmarks/train_or_resume.sh RUN ENV SEED STEPS COSTS [KEY=VALUE ...]

@@ -1,4 +1,4 @@
-"""The PPO update's matrix products alone, at the main job's shapes (issue 32): one
+"""The PPO update's matrix products alone, at the main job's shapes: one
 minibatch of 3,072 samples forward and backward through the critic ([66] -> [512, 256, 128]
 -> 1) and the four DEMOS branch actors ([20] -> [256, 128, 64] -> 16 each, one batched
 product per layer), and a plain [3072, 512] x [512, 512] product for the CPU's reference
