@@ -270,3 +270,15 @@ def test_the_readmes_commands_show_no_warning(tmp_path, monkeypatch, recwarn, ca
         shown = [f"{w.filename}:{w.lineno}: {w.message}" for w in recwarn]
         assert shown == [], (command, shown)
     capsys.readouterr()
+
+
+def test_envs_lists_the_real_robots_envs_without_their_extra(monkeypatch, capsys):
+    from mademos.envs import robot_description
+    from mademos.robot import catalog
+
+    monkeypatch.setattr(catalog, "PACKAGE", "example-robot-data-not-installed")
+    robot_description._describe.cache_clear()  # what an earlier test derived with the package
+    assert main(["envs"]) == 0
+    out = capsys.readouterr().out
+    assert "go1_terrain" in out and "pip install 'mademos[robots]'" in out
+    assert "humanoid_terrain" in out

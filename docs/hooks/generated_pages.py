@@ -20,6 +20,8 @@ def envs_table() -> str:
         "|---|---|---|---|---|---|---|---|",
     ]
     for row in env_rows():
+        if "needs" in row:
+            raise RuntimeError(f"the envs page lists every env: {row['needs']} first")
         branches = ", ".join(
             f"`{name}` {size['obs']} / {size['motors']}" for name, size in row["branches"].items()
         )

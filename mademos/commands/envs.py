@@ -27,12 +27,22 @@ def env_rows() -> list[dict]:
     target velocity, held object, and each branch's observation and motor counts (the docs'
     envs page is drawn from these too)."""
     from mademos.envs.observations import ObservationLayout
-    from mademos.envs.registry import env_config, registered
+    from mademos.envs.registry import env_config, load_env_dict, registered
+    from mademos.errors import ConfigError
     from mademos.robot import Robot
+    from mademos.robot.catalog import INSTALL_HINT, REAL_ROBOTS
 
     rows = []
     for name in registered():
-        config = env_config(name)
+        try:
+            config = env_config(name)
+        except ConfigError:
+            robot = load_env_dict(name).get("robot")
+            if robot not in REAL_ROBOTS:
+                raise
+            # a real robot's env without the robots extra: listed, with how to get it
+            rows.append({"env": name, "robot": robot, "needs": INSTALL_HINT})
+            continue
         robot = Robot.resolve(config.robot, branches=config.branches, feet=config.feet)
         layout = ObservationLayout(
             robot.motors, robot.branches, config.commands.random, config.last_action != "none"
@@ -60,6 +70,9 @@ def _table(rows: list[dict]) -> str:
         f"{'env':<24} {'robot':<14} {'ground':<8} {'motors':>6} {'obs':>4}  branches (obs/motors)"
     ]
     for row in rows:
+        if "needs" in row:
+            lines.append(f"{row['env']:<24} {row['robot']:<14} ({row['needs']})")
+            continue
         branches = ", ".join(f"{b} {s['obs']}/{s['motors']}" for b, s in row["branches"].items())
         ground = "terrain" if row["terrain"] else "flat"
         lines.append(

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.metadata
-
 import pytest
 
 from mademos.errors import ConfigError
@@ -24,10 +22,7 @@ def test_a_real_robot_resolves_by_name():
 
 
 def test_without_the_package_naming_one_says_how_to_install_it(monkeypatch):
-    def missing(name):
-        raise importlib.metadata.PackageNotFoundError(name)
-
-    monkeypatch.setattr(catalog.importlib.metadata, "distribution", missing)
+    monkeypatch.setattr(catalog, "PACKAGE", "example-robot-data-not-installed")
     with pytest.raises(ConfigError, match=r"pip install 'mademos\[robots\]'"):
         Robot.resolve("go1")
 
