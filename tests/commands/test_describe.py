@@ -56,3 +56,14 @@ def test_a_urdf_without_legs_exits_2_with_one_message(tmp_path):
 def test_a_bundled_robot_points_to_its_hand_written_files(capsys):
     assert main(["describe", "humanoid"]) == 2
     assert "humanoid.yaml" in capsys.readouterr().err
+
+
+def test_an_env_yaml_naming_joints_the_robot_lacks_exits_2(capsys, tmp_path):
+    needs_real_robots()
+    path = tmp_path / "bad.yaml"
+    path.write_text("robot: go1\ndefault_angles: {left_knee: 0.3}\n")
+    assert (
+        main(["train", "--env", str(path), "--steps", "1", "--run-dir", str(tmp_path / "r")]) == 2
+    )
+    err = capsys.readouterr().err
+    assert err.startswith("mademos: error:") and "left_knee" in err
