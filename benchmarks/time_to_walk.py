@@ -102,7 +102,8 @@ def main() -> None:
     if args.from_json is not None:  # redraw and retabulate without evaluating again
         results = json.loads(args.from_json.read_text())
     else:
-        results = {str(run): evaluate_run(run, args.every) for run in args.runs}
+        # keyed by the run's name: a path would name one machine's folders
+        results = {run.name: evaluate_run(run, args.every) for run in args.runs}
     if args.json is not None:
         args.json.write_text(json.dumps(results, indent=2))
     print("\n| run | walks (>= 90%) at | env steps | training minutes | row 9 there | >= 95% at |")
