@@ -83,6 +83,7 @@ def _derived(robot: str, given: dict[str, Any]) -> dict[str, Any]:
         feet=given.get("feet"),
         branches=given.get("branches"),
         terrain=given.get("terrain") is not None,
+        mesh_collisions=(given.get("sim") or {}).get("mesh_collisions"),
     )
 
 

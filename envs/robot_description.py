@@ -123,6 +123,7 @@ def describe(
     feet: Sequence[str] | None = None,
     branches: Mapping[str, Sequence[str]] | None = None,
     terrain: bool = True,
+    mesh_collisions: str | None = None,
 ) -> dict[str, Any]:
     """The derived env-config sections of `robot` (a real robot's name or a URDF path).
 
@@ -131,24 +132,33 @@ def describe(
         drop_height: clearance [m] of the feet above the ground at the start.
         feet: the user's feet, where given (they decide which branches are legs).
         branches: the user's branch division, where given.
+        mesh_collisions: the user's `sim.mesh_collisions`, where given (else capsules).
         terrain: include the terrain's scaled heights.
 
     Returns:
         A fresh dict: robot, branches, feet, default_angles, base_height, sim.motor_gains,
         gait, commands, termination, rewards, domain_rand and, with `terrain`, terrain.
     """
-    return copy.deepcopy(_describe(*_key(robot, timestep, drop_height, feet, branches, terrain))[0])
+    key = _key(robot, timestep, drop_height, feet, branches, terrain, mesh_collisions)
+    return copy.deepcopy(_describe(*key)[0])
 
 
 def derivation_notes(robot: str, **options) -> list[str]:
     """What the derivation measured on `robot` (legs and their lengths, mass, the bundled robot
     it was scaled from, each motor's load), as lines of text; options as `describe`'s."""
     defaults = {"timestep": BuilderConfig.timestep, "drop_height": BuilderConfig.drop_height}
-    options = {**defaults, "feet": None, "branches": None, "terrain": True, **options}
+    options = {
+        **defaults,
+        "feet": None,
+        "branches": None,
+        "terrain": True,
+        "mesh_collisions": None,
+        **options,
+    }
     return list(_describe(*_key(robot, **options))[1])
 
 
-def _key(robot, timestep, drop_height, feet, branches, terrain) -> tuple:
+def _key(robot, timestep, drop_height, feet, branches, terrain, mesh_collisions) -> tuple:
     return (
         robot,
         _mtime(robot),
@@ -157,6 +167,7 @@ def _key(robot, timestep, drop_height, feet, branches, terrain) -> tuple:
         None if feet is None else tuple(feet),
         None if branches is None else tuple((k, tuple(v)) for k, v in branches.items()),
         terrain,
+        mesh_collisions or MESH_COLLISIONS,
     )
 
 
@@ -166,8 +177,12 @@ def _mtime(robot: str) -> float:
 
 
 @functools.lru_cache(maxsize=16)
-def _describe(robot_name, _mtime, timestep, drop_height, feet, branches, terrain):
+def _describe(robot_name, _mtime, timestep, drop_height, feet, branches, terrain, collisions):
     robot = Robot.resolve(robot_name, branches=None if branches is None else dict(branches))
+
+    def _builder(**settings) -> BuilderConfig:
+        return BuilderConfig(mesh_collisions=collisions, **settings)
+
     model = build_spec(robot, _builder(armature=0.0, timestep=timestep)).compile()
     pose = derive_standing_pose(model, robot, feet)
     _check_feet_lowest(model, robot, pose)
@@ -206,7 +221,7 @@ def _describe(robot_name, _mtime, timestep, drop_height, feet, branches, terrain
         "default_angles": {m: round(a, 4) for m, a in pose.angles.items()},
         "base_height": round(base_height, 4),
         "sim": {
-            "mesh_collisions": MESH_COLLISIONS,
+            "mesh_collisions": collisions,
             "motor_gains": {
                 m: {"kp": g.kp, "kd": g.kd, "armature": g.armature} for m, g in gains.items()
             },
@@ -252,10 +267,6 @@ def _describe(robot_name, _mtime, timestep, drop_height, feet, branches, terrain
 
 
 MESH_COLLISIONS = "capsule"
-
-
-def _builder(**settings) -> BuilderConfig:
-    return BuilderConfig(mesh_collisions=MESH_COLLISIONS, **settings)
 
 
 def _check_feet_lowest(model: mujoco.MjModel, robot: Robot, pose: StandingPose) -> None:

@@ -129,8 +129,8 @@ def zero_angles(robot: Robot) -> dict[str, float]:
 
 
 def geom_low_points(model: mujoco.MjModel, data: mujoco.MjData, geom: int) -> np.ndarray:
-    """The lowest points [P, 3] in the world of one geom: its lowest vertices (mesh) or the
-    lowest corners of its box, or its sphere's or capsule's bottom."""
+    """The lowest points [P, 3] in the world of one geom: its lowest vertices (mesh), the
+    lowest corners of its box (or bounding box), or its sphere's or capsule's bottom."""
     size, xpos = model.geom_size[geom], data.geom_xpos[geom]
     rotation = data.geom_xmat[geom].reshape(3, 3)
     kind = model.geom_type[geom]
@@ -139,6 +139,10 @@ def geom_low_points(model: mujoco.MjModel, data: mujoco.MjData, geom: int) -> np
     elif kind in (mujoco.mjtGeom.mjGEOM_CAPSULE, mujoco.mjtGeom.mjGEOM_CYLINDER):
         ends = xpos[None] + np.outer([-size[1], size[1]], rotation[:, 2])
         points = ends - [0.0, 0.0, size[0]]
+    elif kind == mujoco.mjtGeom.mjGEOM_MESH:
+        mesh = model.geom_dataid[geom]
+        start, count = model.mesh_vertadr[mesh], model.mesh_vertnum[mesh]
+        points = xpos + model.mesh_vert[start : start + count] @ rotation.T
     else:
         center, half = model.geom_aabb[geom, :3], model.geom_aabb[geom, 3:]
         if kind == mujoco.mjtGeom.mjGEOM_BOX:
