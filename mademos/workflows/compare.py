@@ -92,8 +92,25 @@ def by_label(rows: Sequence[dict[str, Any]]) -> dict[str, list[dict[str, Any]]]:
     return grouped
 
 
+# Student's t at 0.975 for 1..30 degrees of freedom (then the normal's 1.96)
+T_975 = (12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
+         2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+         2.060, 2.056, 2.052, 2.048, 2.045, 2.042)  # fmt: skip
+
+
+def seeds_ci95(values: np.ndarray) -> float:
+    """Half-width of the 95% confidence interval of the mean of per-seed values [S] (Student's
+    t with S - 1 degrees of freedom; NaN for one seed)."""
+    count = len(values)
+    if count < 2:
+        return float("nan")
+    t = T_975[count - 2] if count - 1 <= len(T_975) else 1.96
+    return float(t * np.std(values, ddof=1) / np.sqrt(count))
+
+
 def table(rows: Sequence[dict[str, Any]]) -> str:
-    """Markdown: per label, the mean and standard deviation over seeds of each measure."""
+    """Markdown: per label, the mean over seeds of each measure and the 95% confidence
+    half-width of that mean (Student's t over the seeds; none for one seed)."""
     grouped = by_label(rows)
     lines = [
         "| policy | seeds | env steps | forward velocity [m/s] | upright | return |",
@@ -103,7 +120,8 @@ def table(rows: Sequence[dict[str, Any]]) -> str:
         cells = []
         for measure in MEASURES:
             values = np.array([r[measure] for r in group])
-            cells.append(f"{values.mean():.3f} ± {values.std():.3f}")
+            spread = seeds_ci95(values)
+            cells.append(f"{values.mean():.3f}" + ("" if np.isnan(spread) else f" ± {spread:.3f}"))
         seeds = ",".join(str(r["seed"]) for r in group)
         steps = steps_said(min(r["env_steps"] for r in group))
         lines.append(f"| {label} | {seeds} | {steps} | " + " | ".join(cells) + " |")
@@ -160,7 +178,12 @@ def compare(
     title = f"{env}, seeds {list(seeds)}"
     seed_spread_curves(curves, output_path(out, env, "learning_curves.png"), title=title)
     rows = evaluations(paths, num_envs, episodes)
-    markdown = table(rows) + "\nReturn by reward term (mean over seeds):\n\n" + term_table(rows)
+    markdown = (
+        "Mean over seeds ± the 95% confidence half-width of that mean (Student's t).\n\n"
+        + table(rows)
+        + "\nReturn by reward term (mean over seeds):\n\n"
+        + term_table(rows)
+    )
     output_path(out, env, "comparison.md").write_text(markdown)
     output_path(out, env, "comparison.json").write_text(json.dumps(rows, indent=2))
     return markdown

@@ -42,3 +42,17 @@ def test_an_unknown_algorithm_is_refused(tmp_path, capsys):
         main(args)
     assert stop.value.code == 2
     assert "unknown sac; choose from demos, ppo, mappo" in capsys.readouterr().err
+
+
+def test_the_table_gives_each_mean_with_its_95_percent_interval_over_seeds():
+    from mademos.workflows.compare import seeds_ci95, table
+
+    returns = [38.0, 39.0, 40.0]  # sample std 1: t(0.975, 2) 4.303 / sqrt(3) = 2.484
+    rows = [
+        {"label": "demos", "seed": s, "env_steps": 10, "forward_velocity": 0.5,
+         "survival_rate": 1.0, "episode_return": r}
+        for s, r in enumerate(returns)
+    ]  # fmt: skip
+    assert seeds_ci95(returns) == pytest.approx(2.484, abs=1e-3)
+    assert "| demos | 0,1,2 | 10 | 0.500 ± 0.000 | 1.000 ± 0.000 | 39.000 ± 2.484 |" in table(rows)
+    assert "| 38.000 |" in table(rows[:1])  # one seed: no interval
