@@ -19,6 +19,7 @@ import numpy as np
 from mademos.envs.builder import BuilderConfig, build_spec
 from mademos.envs.motor_gains import motor_loads
 from mademos.envs.registry import env_config, make
+from mademos.envs.robot_description import median_omega_t
 from mademos.envs.standing_pose import derive_standing_pose
 from mademos.robot import BUNDLED, Robot
 
@@ -42,8 +43,9 @@ def reward_under_noise(env_name: str, scale: float) -> tuple[float, float, float
     return tuple(sums / STEPS)
 
 
-def omega_t(env_name: str) -> np.ndarray:
-    """sqrt(kp / I) x the control period [motors], I the inertia a motor's torque meets."""
+def omega_t(env_name: str) -> float:
+    """The median over motors of sqrt(kp / I) x the control period, I the inertia a motor's
+    torque meets in the standing pose (the action scale's rule, `median_omega_t`)."""
     config = env_config(env_name)
     robot = Robot.resolve(config.robot, branches=config.branches)
     model = build_spec(robot, BuilderConfig(armature=0.0)).compile()
@@ -51,12 +53,8 @@ def omega_t(env_name: str) -> np.ndarray:
     pose = derive_standing_pose(
         model, robot, feet=config.feet, angles=angles if config.robot in BUNDLED else None
     )
-    loads = motor_loads(model, robot, pose)
-    values = []
-    for motor in robot.motors:
-        kp, _, armature = config.sim.gains(motor)
-        values.append(np.sqrt(kp / (loads[motor].inertia + armature)) * config.dt)
-    return np.array(values)
+    gains = {m: config.sim.gains(m)[::2] for m in robot.motors}  # (kp, armature)
+    return median_omega_t(motor_loads(model, robot, pose), gains, config.dt)
 
 
 def main() -> None:
@@ -65,7 +63,7 @@ def main() -> None:
     parser.add_argument("--scales", default="0.25,0.167,0.111")
     args = parser.parse_args()
     scales = [float(s) for s in args.scales.split(",")]
-    print("| env | omega T (median, range) | " + " | ".join(f"share at {s}" for s in scales) + " |")
+    print("| env | omega T (median) | " + " | ".join(f"share at {s}" for s in scales) + " |")
     print("|---|---|" + "---|" * len(scales))
     for name in args.envs:
         with warnings.catch_warnings():
@@ -75,8 +73,7 @@ def main() -> None:
             for scale in scales:
                 clipped, positive, _ = reward_under_noise(name, scale)
                 shares.append(f"{clipped / positive:.2f}")
-        spread = f"{np.median(w):.2f} ({w.min():.2f}-{w.max():.2f})"
-        print(f"| `{name}` | {spread} | {' | '.join(shares)} |")
+        print(f"| `{name}` | {w:.2f} | {' | '.join(shares)} |")
 
 
 if __name__ == "__main__":

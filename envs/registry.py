@@ -79,6 +79,7 @@ def _derived(robot: str, given: dict[str, Any]) -> dict[str, Any]:
     return describe(
         robot,
         timestep=sim["timestep"],
+        control_period=sim["timestep"] * sim["substeps"],
         drop_height=sim["drop_height"],
         feet=given.get("feet"),
         branches=given.get("branches"),

@@ -19,6 +19,12 @@ Collision meshes become capsules fitted to them (the feet keep their own shapes)
 against a heightfield costs many times a capsule, and a link's exact shape only matters where
 it touches the ground, at the feet. Videos still draw the URDF's visual meshes.
 
+The action scale: a stiff joint follows a jump of its PD target within one control step, so
+the same action noise jerks a stiff robot harder than a soft one. The scale is the paper's
+0.25 rad a unit times (omega T of the bundled robot of its kind / the robot's own)^2, at most
+0.25, one significant digit (`median_omega_t`): G1 0.1, Go1 0.09, B1+Z1 0.2. G1 learns to stand
+at 0.1 and not at 0.25 (docs/RESULTS.md).
+
 Terminations: a robot is down when a body link touches the ground (the root and the links that
 only shared motors or none move: base, pelvis, torso, head), when its base is below
 `FALLEN_HEIGHT` of its standing height, or when it tilts more than the env's `max_tilt`. The
@@ -40,7 +46,7 @@ import numpy as np
 
 from mademos.envs.builder import BuilderConfig, build_model, build_spec, colliding_geoms
 from mademos.envs.derived_gait import derive_gait
-from mademos.envs.motor_gains import derive_gains, motor_loads
+from mademos.envs.motor_gains import MotorLoad, derive_gains, motor_loads
 from mademos.envs.standing_check import SECONDS, stiffen_until_standing
 from mademos.envs.standing_pose import (
     CONTACT_TOLERANCE,
@@ -70,6 +76,7 @@ class Kind:
     terrain: dict[str, float]  # heights [m] and max_slope of its terrain env
     added_mass: tuple[float, float]  # kg
     push_velocity: float  # m/s
+    omega_t: float  # median over its motors of sqrt(kp / I) x the control period
 
 
 KINDS = {
@@ -89,6 +96,7 @@ KINDS = {
         },
         (-0.3, 0.3),
         0.3,
+        1.14,
     ),
     4: Kind(
         "quadruped",
@@ -106,6 +114,7 @@ KINDS = {
         },
         (-1.0, 1.0),
         0.5,
+        0.86,
     ),
 }
 SCALED = ("min_step", "max_step", "min_rough", "max_rough")  # terrain heights [m]
@@ -119,6 +128,7 @@ def describe(
     robot: str,
     *,
     timestep: float = BuilderConfig.timestep,
+    control_period: float = 0.02,
     drop_height: float = BuilderConfig.drop_height,
     feet: Sequence[str] | None = None,
     branches: Mapping[str, Sequence[str]] | None = None,
@@ -129,6 +139,7 @@ def describe(
 
     Args:
         timestep: the physics step the gains must be stable at [s].
+        control_period: the policy's step [s] (the action scale's rule reads it).
         drop_height: clearance [m] of the feet above the ground at the start.
         feet: the user's feet, where given (they decide which branches are legs).
         branches: the user's branch division, where given.
@@ -139,14 +150,20 @@ def describe(
         A fresh dict: robot, branches, feet, default_angles, base_height, sim.motor_gains,
         gait, commands, termination, rewards, domain_rand and, with `terrain`, terrain.
     """
-    key = _key(robot, timestep, drop_height, feet, branches, terrain, mesh_collisions)
+    key = _key(
+        robot, timestep, control_period, drop_height, feet, branches, terrain, mesh_collisions
+    )
     return copy.deepcopy(_describe(*key)[0])
 
 
 def derivation_notes(robot: str, **options) -> list[str]:
     """What the derivation measured on `robot` (legs and their lengths, mass, the bundled robot
     it was scaled from, each motor's load), as lines of text; options as `describe`'s."""
-    defaults = {"timestep": BuilderConfig.timestep, "drop_height": BuilderConfig.drop_height}
+    defaults = {
+        "timestep": BuilderConfig.timestep,
+        "control_period": 0.02,
+        "drop_height": BuilderConfig.drop_height,
+    }
     options = {
         **defaults,
         "feet": None,
@@ -158,11 +175,14 @@ def derivation_notes(robot: str, **options) -> list[str]:
     return list(_describe(*_key(robot, **options))[1])
 
 
-def _key(robot, timestep, drop_height, feet, branches, terrain, mesh_collisions) -> tuple:
+def _key(
+    robot, timestep, control_period, drop_height, feet, branches, terrain, mesh_collisions
+) -> tuple:
     return (
         robot,
         _mtime(robot),
         timestep,
+        control_period,
         drop_height,
         None if feet is None else tuple(feet),
         None if branches is None else tuple((k, tuple(v)) for k, v in branches.items()),
@@ -177,7 +197,9 @@ def _mtime(robot: str) -> float:
 
 
 @functools.lru_cache(maxsize=16)
-def _describe(robot_name, _mtime, timestep, drop_height, feet, branches, terrain, collisions):
+def _describe(
+    robot_name, _mtime, timestep, control_period, drop_height, feet, branches, terrain, collisions
+):
     robot = Robot.resolve(robot_name, branches=None if branches is None else dict(branches))
 
     def _builder(**settings) -> BuilderConfig:
@@ -214,6 +236,10 @@ def _describe(robot_name, _mtime, timestep, drop_height, feet, branches, terrain
     gait = derive_gait(PoseKinematics(model, robot), robot, pose, kind.period * np.sqrt(size))
     base_height = pose.base_height + drop_height
     body = _body_links(robot)
+    omega_t = median_omega_t(
+        loads, {m: (g.kp, g.armature) for m, g in gains.items()}, control_period
+    )
+    action_scale = float(f"{PAPER_ACTION_SCALE * min(1.0, (kind.omega_t / omega_t) ** 2):.1g}")
     described = {
         "robot": robot_name,
         "branches": {name: list(joints) for name, joints in robot.branches.items()},
@@ -226,6 +252,7 @@ def _describe(robot_name, _mtime, timestep, drop_height, feet, branches, terrain
                 m: {"kp": g.kp, "kd": g.kd, "armature": g.armature} for m, g in gains.items()
             },
         },
+        "control": {"action_scale": action_scale},
         "gait": gait,
         "commands": {"forward_velocity": _round(kind.forward_velocity * np.sqrt(size))},
         "termination": {
@@ -257,6 +284,8 @@ def _describe(robot_name, _mtime, timestep, drop_height, feet, branches, terrain
         f"standing check: {SECONDS:.0f} s of zero actions leave the base at "
         f"{standing.height_ratio:.0%} of its start, tilted {standing.tilt:.2f} rad, with the "
         f"gains {stiffening:.2f} times the rule's",
+        f"omega T (median over motors) {omega_t:.2f} against the bundled {kind.bundled}'s "
+        f"{kind.omega_t}: action scale {action_scale} rad a unit",
         "motor loads standing [N m] (held / gravity's at worst) -> kp:",
         *(
             f"  {m}: {load.standing:.2f} / {load.carried:.2f} -> {gains[m].kp}"
@@ -267,6 +296,22 @@ def _describe(robot_name, _mtime, timestep, drop_height, feet, branches, terrain
 
 
 MESH_COLLISIONS = "capsule"
+PAPER_ACTION_SCALE = 0.25  # rad a unit of action (legged_gym's, the bundled robots')
+
+
+def median_omega_t(
+    loads: Mapping[str, MotorLoad], gains: Mapping[str, tuple[float, float]], period: float
+) -> float:
+    """The median over motors of sqrt(kp / I) x the control period `period` [s], I the inertia
+    the motor's torque meets plus its armature (`gains`: motor -> (kp, armature)). Over about
+    1 a joint follows a jump of its target within one control step: the action scale's rule
+    keeps a robot's (omega T)^2 x scale at the bundled robot's of its kind."""
+    return float(
+        np.median([
+            np.sqrt(kp / (loads[m].inertia + armature)) * period
+            for m, (kp, armature) in gains.items()
+        ])
+    )  # fmt: skip
 
 
 def _check_feet_lowest(model: mujoco.MjModel, robot: Robot, pose: StandingPose) -> None:

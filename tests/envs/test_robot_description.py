@@ -9,9 +9,10 @@ import pytest
 
 from mademos.config import difference, dotted, to_dict
 from mademos.envs.builder import HIDDEN_GROUP, VISUAL_GROUP
+from mademos.envs.motor_gains import MotorLoad, motor_loads
 from mademos.envs.registry import env_config, make
-from mademos.envs.robot_description import KINDS, describe
-from mademos.envs.standing_pose import find_legs
+from mademos.envs.robot_description import KINDS, describe, median_omega_t
+from mademos.envs.standing_pose import derive_standing_pose, find_legs
 from mademos.errors import ConfigError, UrdfError
 from mademos.robot import Robot
 from tests.envs.test_standing_pose import model_of
@@ -129,6 +130,20 @@ def test_the_kinds_are_measured_off_the_bundled_robots(legs, bundled):
     assert config.domain_rand.push_velocity == kind.push_velocity
     terrain = to_dict(config.terrain)
     assert {key: terrain[key] for key in kind.terrain} == kind.terrain
+    angles = dict(zip(robot.motors, robot.default_pose, strict=True))
+    loads = motor_loads(model, robot, derive_standing_pose(model, robot, angles=angles))
+    gains = {m: config.sim.gains(m)[::2] for m in robot.motors}  # (kp, armature)
+    assert median_omega_t(loads, gains, config.dt) == pytest.approx(kind.omega_t, abs=0.005)
+
+
+def test_the_action_scale_shrinks_for_stiffer_robots_and_never_passes_the_papers():
+    needs_real_robots()
+    scales = {n: env_config(f"{n}_flat").control.action_scale for n in ("go1", "g1", "b1_z1")}
+    assert all(0 < scale <= 0.25 for scale in scales.values())
+    assert scales["g1"] < 0.25 and scales["b1_z1"] > scales["go1"]  # B1's joints are softer
+    loads = {"a": MotorLoad(1.0, 1.0, 0.01)}
+    soft, stiff = (median_omega_t(loads, {"a": (kp, 0.0)}, 0.02) for kp in (10.0, 40.0))
+    assert stiff == pytest.approx(2 * soft)  # omega grows with sqrt(kp)
 
 
 def test_collision_meshes_become_capsules_while_cameras_draw_the_meshes():
