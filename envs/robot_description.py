@@ -59,7 +59,9 @@ from mademos.errors import UrdfError
 from mademos.robot import Robot
 
 FALLEN_HEIGHT = 0.5  # of the standing base height (the bundled robots: 0.48 and 0.55)
-GROUND_REACH = 0.005  # m: a non-foot point lower than the feet by more cannot stand
+# of the leg length: a link that is not a foot may reach this far below the feet (a shank's
+# mesh or fitted capsule wrapping its foot); the robot then spawns with it on the ground
+GROUND_REACH = 0.02
 
 
 @dataclass(frozen=True)
@@ -207,14 +209,14 @@ def _describe(
 
     model = build_spec(robot, _builder(armature=0.0, timestep=timestep)).compile()
     pose = derive_standing_pose(model, robot, feet)
-    _check_feet_lowest(model, robot, pose)
+    below_feet = _depth_below_feet(model, robot, pose)
     loads = motor_loads(model, robot, pose)
     posed = Robot.resolve(
         robot_name,
         branches=robot.branches,
         default_angles=pose.angles,
         feet=[leg.foot for leg in pose.legs],
-        base_height=pose.base_height + drop_height,
+        base_height=pose.base_height + below_feet + drop_height,
     )
     gains, stiffening, standing = stiffen_until_standing(
         lambda times: derive_gains(loads, timestep, times),
@@ -234,7 +236,7 @@ def _describe(
     mass = float(model.body_subtreemass[model.body(robot.root).id])
     size, strength = length / kind.leg_length, mass * length / (kind.mass * kind.leg_length)
     gait = derive_gait(PoseKinematics(model, robot), robot, pose, kind.period * np.sqrt(size))
-    base_height = pose.base_height + drop_height
+    base_height = pose.base_height + below_feet + drop_height
     body = _body_links(robot)
     omega_t = median_omega_t(
         loads, {m: (g.kp, g.armature) for m, g in gains.items()}, control_period
@@ -244,7 +246,11 @@ def _describe(
         "robot": robot_name,
         "branches": {name: list(joints) for name, joints in robot.branches.items()},
         "feet": [leg.foot for leg in pose.legs],
-        "default_angles": {m: round(a, 4) for m, a in pose.angles.items()},
+        # rounded for the reader, but never past a limit the fit stopped at
+        "default_angles": {
+            m: float(np.clip(round(a, 4), robot.joints[m].lower, robot.joints[m].upper))
+            for m, a in pose.angles.items()
+        },
         "base_height": round(base_height, 4),
         "sim": {
             "mesh_collisions": collisions,
@@ -314,8 +320,9 @@ def median_omega_t(
     )  # fmt: skip
 
 
-def _check_feet_lowest(model: mujoco.MjModel, robot: Robot, pose: StandingPose) -> None:
-    """A UrdfError when a link that is not a foot reaches below the feet in the pose."""
+def _depth_below_feet(model: mujoco.MjModel, robot: Robot, pose: StandingPose) -> float:
+    """How far [m] the lowest point of a link that is not a foot reaches below the feet in the
+    pose (0 where none does); a UrdfError past `GROUND_REACH` of the shortest leg."""
     kinematics = PoseKinematics(model, robot)
     kinematics.set(pose.angles)
     feet = np.isin(model.geom_bodyid, [model.body(leg.foot).id for leg in pose.legs])
@@ -324,17 +331,21 @@ def _check_feet_lowest(model: mujoco.MjModel, robot: Robot, pose: StandingPose) 
         geom_low_points(model, kinematics.data, g)[:, 2].min()
         for g in np.flatnonzero(colliding & feet)
     )
+    reach = GROUND_REACH * min(leg.length for leg in pose.legs)
+    depth = 0.0
     for geom in np.flatnonzero(colliding & ~feet):
-        low = geom_low_points(model, kinematics.data, geom)[:, 2].min()
-        if low < lowest_foot - GROUND_REACH - CONTACT_TOLERANCE:
+        below = lowest_foot - geom_low_points(model, kinematics.data, geom)[:, 2].min()
+        if below > reach + CONTACT_TOLERANCE:
             link = model.body(model.geom_bodyid[geom]).name
             raise UrdfError(
                 robot.path,
                 f"its legs cannot reach the ground: in the derived standing pose link '{link}' "
-                f"is {lowest_foot - low:.3f} m below the feet "
+                f"is {below:.3f} m below the feet "
                 f"({', '.join(leg.foot for leg in pose.legs)}); give the standing angles "
                 "(`default_angles:`) or the feet (`feet:`) yourself",
             )
+        depth = max(depth, below)
+    return depth
 
 
 def _body_links(robot: Robot) -> list[str]:

@@ -172,6 +172,8 @@ def find_legs(
     straight = {leg: _reach(pose, robot, leg) for leg in robot.branches}
     pose.set(zero_angles(robot))
     robot_geoms = colliding_geoms(model)
+    if not robot_geoms.any():
+        raise UrdfError(robot.path, "has no collision geometry to stand on")
     low = np.concatenate(
         [geom_low_points(model, pose.data, g) for g in np.flatnonzero(robot_geoms)]
     )

@@ -119,3 +119,10 @@ def test_feet_that_end_no_leg_are_told_so(write_urdf):
     robot = Robot.from_urdf(write_urdf(quadruped_urdf()))
     with pytest.raises(UrdfError, match=r"feet \['FL_shin'\] do not end a branch"):
         find_legs(model_of(robot), robot, feet=["FL_shin"])
+
+
+def test_a_robot_without_collision_geometry_is_told_so(write_urdf):
+    bare = quadruped_urdf().replace("<collision>", "<!--").replace("</collision>", "-->")
+    robot = Robot.from_urdf(write_urdf(bare))
+    with pytest.raises(UrdfError, match="has no collision geometry to stand on"):
+        find_legs(model_of(robot), robot)
