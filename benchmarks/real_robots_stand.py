@@ -3,7 +3,7 @@ standing test, as `tests/envs/test_robot_description.py` runs it for go1, g1 and
 many stay up (not terminated, base at >= 80% of its spawn height, upright), the base height at
 the end against the spawn height, and the stiffening the standing check needed.
 
-    python benchmarks/real_robots_stand.py [--zero-pose] [NAME ...]   # default: every real robot
+    python benchmarks/real_robots_stand.py [--zero-pose] [NAME|URDF ...]  # default: all real robots
 
 --zero-pose: instead of the derived pose and gains, zero angles (clipped into the limits) and
 the bundled robots' kp 40, kd 1, armature 0.01, as a URDF got before anything was derived.
@@ -13,11 +13,13 @@ from __future__ import annotations
 
 import sys
 import warnings
+from pathlib import Path
 
 import numpy as np
 
 from mademos.envs.registry import make
 from mademos.envs.robot_description import derivation_notes
+from mademos.errors import MademosError
 from mademos.robot import Robot
 from mademos.robot.catalog import REAL_ROBOTS
 
@@ -61,11 +63,16 @@ def main(arguments: list[str]) -> None:
     print("| robot | up after 5 s | base height / spawn | gains x the rule's |")
     print("|---|---|---|---|")
     for name in names or list(REAL_ROBOTS):
+        shown = Path(name).name if name.endswith(".urdf") else name
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            row = stand(name, zero_pose)
+            try:
+                row = stand(name, zero_pose)
+            except MademosError as err:  # a URDF mademos refuses: why, in the table
+                print(f"| `{shown}` | refused | {str(err).split(': ', 1)[-1]} | |")
+                continue
         low, high = row["height"]
-        print(f"| `{name}` | {row['up']}/{ROBOTS} | {low:.0%}-{high:.0%} | {row['stiffening']} |")
+        print(f"| `{shown}` | {row['up']}/{ROBOTS} | {low:.0%}-{high:.0%} | {row['stiffening']} |")
 
 
 if __name__ == "__main__":
