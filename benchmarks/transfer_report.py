@@ -18,6 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
+from mademos.workflows.compare import seeds_ci95
+
 TASKS = {
     "humanoid_move_box": "move box",
     "humanoid_move_stick": "move stick",
@@ -26,7 +28,8 @@ TASKS = {
 
 
 def mean_sd(values: list[float], digits: int) -> str:
-    return f"{np.mean(values):.{digits}f} ± {np.std(values):.{digits}f}"
+    """The mean over seeds ± the 95% confidence half-width of that mean (Student's t)."""
+    return f"{np.mean(values):.{digits}f} ± {seeds_ci95(np.array(values)):.{digits}f}"
 
 
 def with_seeds(values: list[float]) -> str:
