@@ -27,13 +27,13 @@ TASKS = {
 }
 
 
-def mean_sd(values: list[float], digits: int) -> str:
+def mean_ci95(values: list[float], digits: int) -> str:
     """The mean over seeds ± the 95% confidence half-width of that mean (Student's t)."""
     return f"{np.mean(values):.{digits}f} ± {seeds_ci95(np.array(values)):.{digits}f}"
 
 
 def with_seeds(values: list[float]) -> str:
-    return mean_sd(values, 2) + " (" + ", ".join(f"{v:.2f}" for v in values) + ")"
+    return mean_ci95(values, 2) + " (" + ", ".join(f"{v:.2f}" for v in values) + ")"
 
 
 def main() -> None:
@@ -59,11 +59,11 @@ def main() -> None:
             TASKS.get(task, task),
             checkpoint,
             str(len(results)),
-            mean_sd([r["forward_velocity"] for r in results], 3),
+            mean_ci95([r["forward_velocity"] for r in results], 3),
             with_seeds([r["survival_rate"] for r in results]),
             with_seeds([r["object_held_rate"] for r in results]),
-            mean_sd(spilled, 2) if spilled else "-",
-            mean_sd([r["episode_return"] for r in results], 1),
+            mean_ci95(spilled, 2) if spilled else "-",
+            mean_ci95([r["episode_return"] for r in results], 1),
         ]
         print("| " + " | ".join(cells) + " |")
 
