@@ -29,7 +29,9 @@ class PostureController:
 
     Attributes:
         agents: the branches it drives.
-        actions: agent -> [m_i] its constant own-motor action.
+        actions: agent -> [m_i] its constant own-motor action. A motor that several driven
+            branches share (a waist on the way to both arms) gets its action from the first of
+            them alone: the robot's action is the sum of the agents', so it would count twice.
     """
 
     def __init__(
@@ -54,11 +56,15 @@ class PostureController:
         self.name, self.agents = name, tuple(agents)
         scale = env.config.control.action_scale
         self.actions = {}
+        given: set[str] = set()  # motors an earlier driven branch already sets
         for agent in self.agents:
             index = robot.motor_indices(agent)
-            motors = zip(robot.branches[agent], index, strict=True)
+            motors = list(zip(robot.branches[agent], index, strict=True))
             target = np.array([angles.get(m, env.default_pose[i]) for m, i in motors])
-            self.actions[agent] = (target - env.action_offset[index]) / scale
+            action = (target - env.action_offset[index]) / scale
+            action[[m in given for m, _ in motors]] = 0.0
+            given.update(m for m, _ in motors)
+            self.actions[agent] = action
 
     def __call__(self, obs: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
         """{agent: [N, d_i] or [d_i]} -> {agent: [N, m_i] or [m_i]} for the driven agents."""
@@ -80,7 +86,13 @@ def grasp_controller(env: LocomotionEnv) -> PostureController:
     if env.config.held_object is None:
         raise ConfigError(f"env '{env.name}' holds no object, so it has no grasp controller")
     robot = env.robot
-    agents = [b for b, motors in robot.branches.items() if set(motors) & set(env.posture)]
+    # a branch holds the object when a motor of its own is in the grasp posture; a motor it
+    # shares (G1's waist, on the way to both arms) comes with the holding arm, so the free arm
+    # keeps its policy
+    shared = set(robot.shared_motors())
+    agents = [
+        b for b, motors in robot.branches.items() if (set(motors) - shared) & set(env.posture)
+    ] or [b for b, motors in robot.branches.items() if set(motors) & set(env.posture)]
     return PostureController(
         env,
         agents,

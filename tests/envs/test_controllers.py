@@ -8,6 +8,7 @@ import pytest
 from mademos.envs.controllers import PostureController, grasp_controller
 from mademos.envs.registry import make
 from mademos.errors import ConfigError
+from tests.real_robots import needs_real_robots
 
 
 @pytest.fixture(scope="module")
@@ -52,3 +53,20 @@ def test_bad_controllers_are_one_clear_error(env):
     with pytest.raises(ConfigError, match="holds no object"):
         grasp_controller(walking)
     walking.close()
+
+
+def test_a_shared_motor_gets_the_controllers_action_once_and_the_free_arm_is_kept():
+    needs_real_robots()
+    env = make("g1_hold_cup_flat", num_envs=2, seed=0)
+    controller = grasp_controller(env)
+    assert controller.agents == ("left_arm",)  # the cup is in the left hand; the waist comes along
+    both = PostureController(env, ["left_arm", "right_arm"], env.posture)
+    robot = env.robot
+    summed = np.zeros(robot.num_motors)
+    for agent, action in both.actions.items():
+        summed[robot.motor_indices(agent)] += action
+    target = env.action_offset + env.config.control.action_scale * summed
+    for motor in robot.shared_motors():  # the waist, set once, at its posture angle
+        i = robot.motors.index(motor)
+        assert target[i] == pytest.approx(env.posture.get(motor, env.default_pose[i]))
+    env.close()
