@@ -32,7 +32,8 @@ def ship(
     **made: Any,
 ) -> dict[str, Any]:
     """Writes `into/name/` from the run `source`'s `checkpoint`; `made` (the training command,
-    its cost, ...) goes into made.json with the source, the steps, the storage type and the
+    its cost, ...) goes into made.json with the commit that trained it, the steps, the storage
+    type and the
     largest action difference float16 storage causes (stored in float32 above the tolerance).
     Returns made.json's content."""
     run = load_run(source, checkpoint)
