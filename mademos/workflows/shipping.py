@@ -33,9 +33,8 @@ def ship(
 ) -> dict[str, Any]:
     """Writes `into/name/` from the run `source`'s `checkpoint`; `made` (the training command,
     its cost, ...) goes into made.json with the commit that trained it, the steps, the storage
-    type and the
-    largest action difference float16 storage causes (stored in float32 above the tolerance).
-    Returns made.json's content."""
+    type and the largest action difference float16 storage causes (stored in float32 above the
+    tolerance). Returns made.json's content."""
     run = load_run(source, checkpoint)
     observations = visited_observations(run)
     exact = run.policy(observations)
