@@ -203,41 +203,18 @@ def _describe(
     robot_name, _mtime, timestep, control_period, drop_height, feet, branches, terrain, collisions
 ):
     robot = Robot.resolve(robot_name, branches=None if branches is None else dict(branches))
-
-    def _builder(**settings) -> BuilderConfig:
-        return BuilderConfig(mesh_collisions=collisions, **settings)
-
-    model = build_spec(robot, _builder(armature=0.0, timestep=timestep)).compile()
+    model = build_spec(robot, _builder(collisions, armature=0.0, timestep=timestep)).compile()
     pose = derive_standing_pose(model, robot, feet)
-    below_feet = _depth_below_feet(model, robot, pose)
+    base_height = pose.base_height + _depth_below_feet(model, robot, pose) + drop_height
     loads = motor_loads(model, robot, pose)
-    posed = Robot.resolve(
-        robot_name,
-        branches=robot.branches,
-        default_angles=pose.angles,
-        feet=[leg.foot for leg in pose.legs],
-        base_height=pose.base_height + below_feet + drop_height,
+    gains, stiffening, standing = _standing_gains(
+        robot_name, robot, pose, base_height, loads, timestep, collisions
     )
-    gains, stiffening, standing = stiffen_until_standing(
-        lambda times: derive_gains(loads, timestep, times),
-        lambda gains: build_model(posed, _builder(timestep=timestep, motor_gains=gains)),
-        lambda model: np.array([model.jnt_qposadr[model.joint(m).id] for m in posed.motors]),
-    )
-    if not standing.stands:
-        warnings.warn(
-            f"{robot.path}: the derived pose and gains do not stand on zero actions even "
-            f"{stiffening:.1f} times stiffer (base at {standing.height_ratio:.0%} of its start, "
-            f"tilted {standing.tilt:.2f} rad after {SECONDS:.0f} s); `mademos describe` shows "
-            "them to edit",
-            stacklevel=4,
-        )
     kind = kind_of(len(pose.legs))
     length = min(leg.length for leg in pose.legs)
     mass = float(model.body_subtreemass[model.body(robot.root).id])
     size, strength = length / kind.leg_length, mass * length / (kind.mass * kind.leg_length)
     gait = derive_gait(PoseKinematics(model, robot), robot, pose, kind.period * np.sqrt(size))
-    base_height = pose.base_height + below_feet + drop_height
-    body = _body_links(robot)
     omega_t = median_omega_t(
         loads, {m: (g.kp, g.armature) for m, g in gains.items()}, control_period
     )
@@ -260,27 +237,9 @@ def _describe(
         },
         "control": {"action_scale": action_scale},
         "gait": gait,
-        "commands": {"forward_velocity": _round(kind.forward_velocity * np.sqrt(size))},
-        "termination": {
-            "min_height": _round(FALLEN_HEIGHT * base_height),
-            "contact_links": body,
-            "penalized_links": [
-                link.name
-                for link in robot.urdf.robot.links
-                if link.collisions and link.name not in body and link.name not in gait["feet"]
-            ],
-        },
-        "rewards": {"scales": {"torques": float(f"{kind.torques / strength**2:.3g}")}},
-        "domain_rand": {
-            "added_mass_range": [_round(m * mass / kind.mass) for m in kind.added_mass],
-            "push_velocity": _round(kind.push_velocity * np.sqrt(size)),
-        },
+        "termination": _terminations(robot, base_height, gait["feet"]),
+        **_size_scaled(kind, size, strength, mass, terrain),
     }
-    if terrain:
-        described["terrain"] = {
-            key: _round(value * size) if key in SCALED else value
-            for key, value in kind.terrain.items()
-        }
     legs = [f"{leg.branch} (foot {leg.foot}, {leg.length:.3f} m)" for leg in pose.legs]
     notes = [
         f"URDF: {robot.path}",
@@ -299,6 +258,71 @@ def _describe(
         ),
     ]
     return described, tuple(notes)
+
+
+def _builder(collisions: str, **settings) -> BuilderConfig:
+    return BuilderConfig(mesh_collisions=collisions, **settings)
+
+
+def _standing_gains(robot_name, robot, pose, base_height, loads, timestep, collisions):
+    """The rule's gains stiffened until the robot stands in simulation (`standing_check`):
+    (gains, stiffening, standing result); a warning where it never does."""
+    posed = Robot.resolve(
+        robot_name,
+        branches=robot.branches,
+        default_angles=pose.angles,
+        feet=[leg.foot for leg in pose.legs],
+        base_height=base_height,
+    )
+    gains, stiffening, standing = stiffen_until_standing(
+        lambda times: derive_gains(loads, timestep, times),
+        lambda gains: build_model(
+            posed, _builder(collisions, timestep=timestep, motor_gains=gains)
+        ),
+        lambda model: np.array([model.jnt_qposadr[model.joint(m).id] for m in posed.motors]),
+    )
+    if not standing.stands:
+        warnings.warn(
+            f"{robot.path}: the derived pose and gains do not stand on zero actions even "
+            f"{stiffening:.1f} times stiffer (base at {standing.height_ratio:.0%} of its start, "
+            f"tilted {standing.tilt:.2f} rad after {SECONDS:.0f} s); `mademos describe` shows "
+            "them to edit",
+            stacklevel=5,
+        )
+    return gains, stiffening, standing
+
+
+def _terminations(robot: Robot, base_height: float, feet) -> dict[str, Any]:
+    """The `termination:` section: body links down, the base under half its height."""
+    body = _body_links(robot)
+    return {
+        "min_height": _round(FALLEN_HEIGHT * base_height),
+        "contact_links": body,
+        "penalized_links": [
+            link.name
+            for link in robot.urdf.robot.links
+            if link.collisions and link.name not in body and link.name not in feet
+        ],
+    }
+
+
+def _size_scaled(kind: Kind, size: float, strength: float, mass: float, terrain: bool) -> dict:
+    """The sections scaled from the bundled robot of the kind: commands, rewards,
+    domain_rand and, with `terrain`, terrain."""
+    scaled = {
+        "commands": {"forward_velocity": _round(kind.forward_velocity * np.sqrt(size))},
+        "rewards": {"scales": {"torques": float(f"{kind.torques / strength**2:.3g}")}},
+        "domain_rand": {
+            "added_mass_range": [_round(m * mass / kind.mass) for m in kind.added_mass],
+            "push_velocity": _round(kind.push_velocity * np.sqrt(size)),
+        },
+    }
+    if terrain:
+        scaled["terrain"] = {
+            key: _round(value * size) if key in SCALED else value
+            for key, value in kind.terrain.items()
+        }
+    return scaled
 
 
 MESH_COLLISIONS = "capsule"
