@@ -21,6 +21,7 @@ default + A sin(2 pi (clock + f - 1/4)).
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 
 from mademos.envs.standing_pose import Leg, PoseKinematics, StandingPose
@@ -100,7 +101,7 @@ def _pitch_motors(kinematics: PoseKinematics, motors) -> list[str]:
     return [
         m
         for m in motors
-        if model.jnt_type[model.joint(m).id] != 2  # not a slide
+        if model.jnt_type[model.joint(m).id] != mujoco.mjtJoint.mjJNT_SLIDE
         and abs(data.xaxis[model.joint(m).id][1]) >= PITCH_AXIS
     ]
 
