@@ -5,8 +5,8 @@
 #
 #   benchmarks/real_robot_runs.sh RUNS
 #
-# Lane 1: G1 DEMOS seeds 0, PPO seed 0, DEMOS seeds 1 and 2.
-# Lane 2: Go1 DEMOS seed 0, B1+Z1 DEMOS seed 0.
+# Lane 1: G1 DEMOS seed 0, G1 PPO seed 0, G1 DEMOS seed 1.
+# Lane 2: Go1 DEMOS seed 0, B1+Z1 DEMOS seed 0, G1 DEMOS seed 2.
 # Every run on its env's defaults (20M steps).
 set -euo pipefail
 here=$(dirname "$0")
@@ -18,7 +18,6 @@ steps=20000000
 one() { # ALGO ENV SEED
     ALGO=$1 bash "$here/train_or_resume.sh" "$runs/$2-$1-s$3" "$2" "$3" "$steps" "$costs" "${side[@]}"
 }
-(one demos g1_terrain 0 && one ppo g1_terrain 0 && one demos g1_terrain 1 &&
-    one demos g1_terrain 2) >"$runs/lane1.log" 2>&1 &
-(one demos go1_terrain 0 && one demos b1_z1_terrain 0) >"$runs/lane2.log" 2>&1 &
+(one demos g1_terrain 0 && one ppo g1_terrain 0 && one demos g1_terrain 1) >>"$runs/lane1.log" 2>&1 &
+(one demos go1_terrain 0 && one demos b1_z1_terrain 0 && one demos g1_terrain 2) >>"$runs/lane2.log" 2>&1 &
 wait

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from mademos.envs.builder import BuilderConfig
 from mademos.envs.terrain import TerrainConfig
 
@@ -62,6 +64,13 @@ class CommandConfig:
     vy_range: tuple[float, float] = (-0.3, 0.3)
     yaw_range: tuple[float, float] = (-1.0, 1.0)
     resample_s: float = 10.0
+
+    @property
+    def top_speed(self) -> float:
+        """The fastest horizontal velocity a command asks for [m/s]."""
+        if not self.random:
+            return abs(self.forward_velocity)
+        return float(np.hypot(max(map(abs, self.vx_range)), max(map(abs, self.vy_range))))
 
 
 @dataclass

@@ -42,7 +42,7 @@ from mademos.envs.rewards import Rewards, StepQuantities
 from mademos.envs.saved_state import SavedState
 from mademos.envs.sim import BatchedSim
 from mademos.envs.step_info import StepInfo
-from mademos.envs.terrain import Terrain
+from mademos.envs.terrain import Terrain, with_room_to_walk
 from mademos.envs.vector_hooks import SharedEnvHooks
 from mademos.errors import ConfigError
 from mademos.robot import Robot
@@ -151,7 +151,11 @@ class LocomotionEnv(SharedEnvHooks, SavedState, BreakableMotors, gym.vector.Vect
         self.substeps = config.sim.substeps
         self.max_episode_steps = round(config.episode_length_s / self.dt)
         self.rng = np.random.default_rng(seed)
-        self.terrain = Terrain(config.terrain) if config.terrain is not None else None
+        self.terrain = None
+        if config.terrain is not None:
+            # robots overshoot their command: room for a quarter more than it asks
+            reach = 1.25 * config.commands.top_speed * config.episode_length_s
+            self.terrain = Terrain(with_room_to_walk(config.terrain, reach))
         ground = self.terrain.add_to_spec if self.terrain is not None else add_plane
         held = config.held_object
         scene = ObjectInHands(held, self.robot) if held is not None else None

@@ -11,6 +11,7 @@ platform is sunk into a pit, a falling tile's raised on a hill.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import mujoco
@@ -41,7 +42,8 @@ class TerrainConfig:
         step_width: stair tread [m].
         init_level_max: highest row a robot may start on.
         border: width of the flat ground around the grid [m], so that robots walking out of
-            the outer tiles stay on the ground.
+            the outer tiles stay on the ground; an env widens it to what its robots can walk
+            in an episode (`with_room_to_walk`).
         seed: seed of the rough ground.
     """
 
@@ -74,6 +76,17 @@ class TerrainConfig:
         for low, high in (("min_step", "max_step"), ("min_rough", "max_rough")):
             if not 0 <= getattr(self, low) <= getattr(self, high):
                 raise ValueError(f"need 0 <= {low} <= {high}")
+
+
+def with_room_to_walk(config: TerrainConfig, distance: float) -> TerrainConfig:
+    """`config`, its border widened where it must be so that a robot that starts anywhere on
+    an outer tile's platform and walks `distance` [m] straight out stays on the ground: past
+    the heightfield's edge is nothing, and a robot that walks off it falls, which the episode
+    counts as a fall of the policy's."""
+    needed = distance + config.platform / 2 - config.tile_size / 2
+    if config.border >= needed:
+        return config
+    return dataclasses.replace(config, border=float(np.ceil(needed)))
 
 
 class Terrain:

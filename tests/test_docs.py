@@ -1,6 +1,6 @@
 """The README and the documentation site kept true: every Python example runs as written, every
-`mademos` command line in them parses, the site builds with `mkdocs build --strict`, and its
-generated pages follow the code."""
+`mademos` command line in them parses and the quick ones run, the site builds with `mkdocs
+build --strict`, and its generated pages follow the code."""
 
 from __future__ import annotations
 
@@ -77,6 +77,34 @@ def test_every_command_line_on_the_page_parses(page):
         if shortened or any(word.isupper() for word in words):  # or with placeholders (ALGO)
             continue
         parser.parse_args(words)  # an unknown option or a bad value exits here
+
+
+# the commands that answer in seconds, read-only: the pages' lines of them run as written
+QUICK_COMMANDS = {"envs", "describe", "branches", "config"}
+
+
+def runnable_lines(page: Path) -> list[list[str]]:
+    return [
+        words
+        for words in command_lines(page.read_text())
+        if words[:1] and words[0] in QUICK_COMMANDS and not any(w.isupper() for w in words)
+    ]
+
+
+def test_the_pages_show_quick_commands_to_run():
+    shown = {words[0] for page in pages() for words in runnable_lines(page)}
+    assert shown == QUICK_COMMANDS
+
+
+@pytest.mark.parametrize(
+    "page", [page for page in pages() if runnable_lines(page)], ids=lambda p: p.name
+)
+def test_the_quick_command_lines_on_the_page_run(page, capsys):
+    from mademos.cli import main
+
+    for words in runnable_lines(page):
+        assert main(words) == 0, words
+        assert capsys.readouterr().out.strip(), words  # it answered something
 
 
 def test_the_site_builds_strictly_with_the_generated_pages(tmp_path):

@@ -416,6 +416,19 @@ def small_terrain(types: list[str], levels: int, level: int):
     return env
 
 
+@pytest.mark.parametrize("speed", [0.6, 0.9])
+def test_a_robot_walking_out_of_the_last_tile_for_an_episode_stays_on_the_map(speed):
+    # past the heightfield's edge there is no ground: a robot that walked off it would fall
+    terrain = {"levels": 2, "tile_size": 4.0, "border": 2.0}
+    env = make(
+        "quadruped_terrain", num_envs=1, seed=0, terrain=terrain,
+        commands={"forward_velocity": speed},
+    )  # fmt: skip
+    farthest_start = env.terrain.origins[:, -1, 0].max() + env.config.terrain.platform / 2
+    walked = 1.2 * speed * env.config.episode_length_s
+    assert farthest_start + walked < env.terrain.size[0]
+
+
 def test_base_height_is_measured_from_the_terrain_under_the_robot():
     # a raised platform (slope_down) and a sunk one (slope_up): the robot in the pit stands
     # below z = min_height

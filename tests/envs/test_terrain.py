@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from mademos.envs.terrain import Terrain, TerrainConfig
+from mademos.envs.terrain import Terrain, TerrainConfig, with_room_to_walk
 
 BORDER = 40  # cells: 2 m at the default 5 cm
 
@@ -32,6 +32,14 @@ def test_grid_shape_origins_and_flat_border():
             assert terrain.origins[level, col, 2] == centre
     inner = terrain.heights[BORDER:-BORDER, BORDER:-BORDER]
     assert np.abs(terrain.heights).sum() == pytest.approx(np.abs(inner).sum())
+
+
+def test_the_border_widens_to_hold_a_walk_out_of_an_outer_platform():
+    config = TerrainConfig(tile_size=8.0, platform=2.0, border=8.0)
+    # 15 m from the platform's edge: 4 m of the tile left beyond it's 3 m, so 12 m of border
+    assert with_room_to_walk(config, 15.0).border == 12.0
+    assert with_room_to_walk(config, 14.2).border == 12.0  # whole metres, rounded up
+    assert with_room_to_walk(config, 10.0) is config  # 8 m already holds it
 
 
 def test_tiles_meet_at_height_zero():
