@@ -51,7 +51,8 @@ nav:
   - Experiments:
       - The paper's claims: RESULTS.md
       - "Claim 1: DEMOS as PPO": results/claim-1.md
-      - "Claims 2 and 3: decoupling": results/claims-2-3.md
+      - "Claim 2: removal costs little": results/claim-2.md
+      - "Claim 3: which connections stay": results/claim-3.md
       - "Claim 4: broken motors": results/claim-4.md
       - "Claim 5: transfer": results/claim-5.md
   - Benchmarks: BENCHMARKS.md

@@ -6,7 +6,8 @@
 Each SWEEP_DIR holds a robustness.csv. A policy's return at each level is given relative to
 its own unbroken return: the level-0 row of the noise sweep of the same motor (noise of std 0
 is no malfunction), found in a SWEEP_DIR whose name differs only in `noise` for `stuck`. The
-tables give the mean over the runs' seeds and, in brackets, their min and max, then the mean
+tables give the mean over the runs' seeds ± the half-width of its 95% confidence interval
+(Student's t with runs - 1 degrees of freedom; the mean alone for one run), then the mean
 forward velocity relative to the unbroken policy's and the survival rate (robots upright at the
 episode's end).
 """
@@ -19,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from mademos.workflows.compare import seeds_ci95
 from mademos.workflows.robustness import read_rows
 
 
@@ -51,11 +53,11 @@ def relative_table(path: Path) -> tuple[list[float], dict[str, dict[float, dict[
 
 
 def spread(values: list[float]) -> str:
-    """Mean [min, max] in percent."""
+    """Mean ± the 95% confidence half-width over runs, in percent; the mean alone for one run."""
     if not values:
         return "-"
     v = np.asarray(values) * 100
-    return f"{v.mean():.0f} [{v.min():.0f}, {v.max():.0f}]" if len(v) > 1 else f"{v[0]:.0f}"
+    return f"{v.mean():.0f} ± {seeds_ci95(v):.0f}" if len(v) > 1 else f"{v[0]:.0f}"
 
 
 def mean(values: list[float]) -> str:
@@ -66,8 +68,9 @@ def markdown(path: Path) -> str:
     levels, table = relative_table(path)
     seeds = {label: len(table[label][levels[0]]["survival"]) for label in table}
     lines = [
-        f"`{path.name}`: return relative to the unbroken policy's, % [min, max over runs];"
-        " forward velocity relative to the unbroken policy's, %; upright at the end, %",
+        f"`{path.name}`: return relative to the unbroken policy's, % (mean ± 95% confidence"
+        " half-width over runs, Student's t); forward velocity relative to the unbroken"
+        " policy's, %; upright at the end, %",
         "",
         "| policy (runs) | " + " | ".join(f"{level:g}" for level in levels) + " |",
         "|---|" + "---|" * len(levels),

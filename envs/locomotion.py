@@ -374,6 +374,8 @@ class LocomotionEnv(SharedEnvHooks, SavedState, BreakableMotors, gym.vector.Vect
                 grip_force=held.force,
             )
         obs = episode.obs
+        if np.count_nonzero(fell):  # before the resets below, which change the state
+            info["fall_causes"] = self.fall_causes()
         if np.count_nonzero(done):
             ids = np.flatnonzero(done)
             if not self._next_step:
@@ -518,11 +520,23 @@ class LocomotionEnv(SharedEnvHooks, SavedState, BreakableMotors, gym.vector.Vect
         return reward, dict(zip(self.reward_names, terms, strict=True)), fell, forward
 
     def _fallen(self, s: StepQuantities) -> np.ndarray:
-        term = self.config.termination
-        tilted = s.gravity[:, 2] > -np.cos(term.max_tilt)
-        low = self.base_height() < term.min_height
-        touched = np.count_nonzero(self.sim.sensordata[:, self.terminal_sensors] > 0, axis=1) > 0
+        tilted, low, touched = self.fall_causes(s.gravity).values()
         return tilted | low | touched
+
+    def fall_causes(self, gravity: np.ndarray | None = None) -> dict[str, np.ndarray]:
+        """Which of the termination's conditions hold for each robot now: {"tilted": more
+        than `max_tilt` from upright, "low": base under `min_height` above the terrain,
+        "touched": a terminal link in contact}, each [N] bool. `gravity` [N, 3] is the
+        projected gravity when the caller has it."""
+        if gravity is None:
+            gravity = projected_gravity(self.kinematics.base()[1])
+        term = self.config.termination
+        return {
+            "tilted": gravity[:, 2] > -np.cos(term.max_tilt),
+            "low": self.base_height() < term.min_height,
+            "touched": np.count_nonzero(self.sim.sensordata[:, self.terminal_sensors] > 0, axis=1)
+            > 0,
+        }
 
     def base_height(self, ids: Index = ALL) -> np.ndarray:
         """Base height above the terrain under it [K] (m) of robots `ids`."""

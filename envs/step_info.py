@@ -30,6 +30,8 @@ class StepInfo(EveryStepInfo, total=False):
         target_velocity: [N] the commanded forward velocity [m/s].
         fell: [N] bool, fallen (tilted, too low or a terminal contact); the episode is
             terminated unless the robot diverged.
+        fall_causes: (present only when a robot fell) {"tilted" | "low" | "touched": [N]
+            bool}, which of the termination's conditions held (`LocomotionEnv.fall_causes`).
         diverged: [N] bool, the simulation went unstable and the robot was reset; the episode
             is truncated.
         episode_length: [N] control steps of the episode so far (at its end, for finished
@@ -50,6 +52,7 @@ class StepInfo(EveryStepInfo, total=False):
         grip_force: [N] the mean force the hands applied to the object in this step [N].
     """
 
+    fall_causes: dict[str, np.ndarray]
     done_ids: np.ndarray
     final_obs: np.ndarray
     _final_obs: np.ndarray

@@ -382,16 +382,18 @@ def test_foot_contacts_when_standing_and_lifted(standing):
 # Each termination alone, in a state where the other two cannot hold (upright, high enough, no
 # terminal link on the ground), against the same state under the default limits.
 @pytest.mark.parametrize(
-    ("termination", "edit"),
+    ("termination", "edit", "cause"),
     [
-        ({}, {}),  # standing: nothing fires
-        ({}, {"lift": 0.3, "quat": axis_quat(0, 1.1)}),  # tilted past max_tilt = 1, in the air
-        ({}, {"lift": 0.3, "quat": axis_quat(1, -1.1)}),  # pitched, in the air
-        ({"min_height": 0.4}, {}),  # standing lower than min_height
-        ({"contact_links": ["FL_foot"]}, {}),  # a terminal link on the ground
+        ({}, {}, None),  # standing: nothing fires
+        ({}, {"lift": 0.3, "quat": axis_quat(0, 1.1)}, "tilted"),  # past max_tilt = 1, in air
+        ({}, {"lift": 0.3, "quat": axis_quat(1, -1.1)}, "tilted"),  # pitched, in the air
+        ({"min_height": 0.4}, {}, "low"),  # standing lower than min_height
+        ({"contact_links": ["FL_foot"]}, {}, "touched"),  # a terminal link on the ground
     ],
 )
-def test_each_termination_fires_alone(standing, termination, edit):
+def test_each_termination_fires_alone_and_is_reported_as_the_cause(
+    standing, termination, edit, cause
+):
     env = make("quadruped_flat", num_envs=2, seed=0, termination=termination)
     env.reset(seed=0)
     env.sim.state[:] = standing
@@ -403,6 +405,11 @@ def test_each_termination_fires_alone(standing, termination, edit):
     # a changed limit applies to both standing robots; a tilt only to robot 0
     assert terminated.tolist() == [fires, bool(termination)] and not truncated.any()
     np.testing.assert_array_equal(info["fell"], terminated)
+    if cause is None:
+        assert "fall_causes" not in info
+    else:
+        for name, holds in info["fall_causes"].items():
+            assert holds.tolist() == (terminated.tolist() if name == cause else [False] * 2)
     env.close()
 
 
