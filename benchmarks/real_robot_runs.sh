@@ -5,8 +5,9 @@
 #
 #   benchmarks/real_robot_runs.sh RUNS
 #
-# Lane 1: G1 DEMOS seed 0, G1 PPO seed 0, G1 DEMOS seed 1.
-# Lane 2: Go1 DEMOS seed 0, B1+Z1 DEMOS seed 0, G1 DEMOS seed 2.
+# Lane 1: G1 DEMOS seed 0, G1 PPO seed 0, G1 DEMOS seeds 1 and 2.
+# Lane 2: Go1 DEMOS seed 0, B1+Z1 DEMOS seed 0, G1 DEMOS with p = 1 seed 0 (p = 2 keeps G1
+# whole).
 # Every run on its env's defaults (20M steps).
 set -euo pipefail
 here=$(dirname "$0")
@@ -15,9 +16,14 @@ mkdir -p "$runs"
 costs=$runs/costs.tsv
 side=(runner.torch_threads=1 env.sim.nthread=1)
 steps=20000000
-one() { # ALGO ENV SEED
-    ALGO=$1 bash "$here/train_or_resume.sh" "$runs/$2-$1-s$3" "$2" "$3" "$steps" "$costs" "${side[@]}"
+one() { # ALGO ENV SEED [NAME-SUFFIX KEY=VALUE...]
+    local algo=$1 env=$2 seed=$3 suffix=${4:-}
+    shift $(($# < 4 ? $# : 4))
+    ALGO=$algo bash "$here/train_or_resume.sh" "$runs/$env-$algo$suffix-s$seed" "$env" "$seed" \
+        "$steps" "$costs" "${side[@]}" "$@"
 }
-(one demos g1_terrain 0 && one ppo g1_terrain 0 && one demos g1_terrain 1) >>"$runs/lane1.log" 2>&1 &
-(one demos go1_terrain 0 && one demos b1_z1_terrain 0 && one demos g1_terrain 2) >>"$runs/lane2.log" 2>&1 &
+(one demos g1_terrain 0 && one ppo g1_terrain 0 && one demos g1_terrain 1 &&
+    one demos g1_terrain 2) >>"$runs/lane1.log" 2>&1 &
+(one demos go1_terrain 0 && one demos b1_z1_terrain 0 &&
+    one demos g1_terrain 0 -p1 demos.p=1) >>"$runs/lane2.log" 2>&1 &
 wait
