@@ -200,6 +200,12 @@ class HeldObjectConfig:
             apply to the object over a control step passes this [N].
         spill_tilt: the object's axis tilting this far from vertical [rad] spills it (a cup);
             None: it cannot spill.
+        compensate_gravity: the task's grasp controller adds to each target angle the static
+            torque of holding the posture and the object, over the motor's kp, so that a PD
+            arm holds the posture rather than sagging by torque / kp (derived gains let a
+            joint give 0.05 rad under its standing load; over a waist, shoulder and elbow the
+            sags add up to tip a cup). The bundled humanoid's tasks turn it off: the paper's
+            controller holds the posture alone.
     """
 
     name: str = "box"
@@ -211,6 +217,7 @@ class HeldObjectConfig:
     hands: dict[str, list[float]] = field(default_factory=dict)
     grip_force: float = 20.0
     spill_tilt: float | None = None
+    compensate_gravity: bool = True
 
     def __post_init__(self):
         if self.shape not in OBJECT_SHAPES:

@@ -13,6 +13,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from mademos.envs.held_object import holding_torques
 from mademos.envs.locomotion import LocomotionEnv
 from mademos.errors import ConfigError
 
@@ -93,9 +94,13 @@ def grasp_controller(env: LocomotionEnv) -> PostureController:
     agents = [
         b for b, motors in robot.branches.items() if (set(motors) - shared) & set(env.posture)
     ] or [b for b, motors in robot.branches.items() if set(motors) & set(env.posture)]
-    return PostureController(
-        env,
-        agents,
-        {m: a for m, a in env.posture.items() if any(m in robot.branches[b] for b in agents)},
-        name=f"pi_{env.config.held_object.name}",
-    )
+    driven = {m for b in agents for m in robot.branches[b]}
+    angles = {m: a for m, a in env.posture.items() if m in driven}
+    if env.config.held_object.compensate_gravity:
+        model = env.model
+        torques = holding_torques(model, robot, env.config.held_object, model.key_qpos[0])
+        for motor in driven:
+            kp = model.actuator_gainprm[model.actuator(motor).id, 0]
+            standing = env.default_pose[robot.motors.index(motor)]
+            angles[motor] = angles.get(motor, standing) + torques[motor] / kp
+    return PostureController(env, agents, angles, name=f"pi_{env.config.held_object.name}")

@@ -161,6 +161,26 @@ def _grasp(
     return Grasp(posture, data.qpos.copy())
 
 
+def holding_torques(
+    model: mujoco.MjModel, robot: Robot, config: HeldObjectConfig, qpos: np.ndarray
+) -> dict[str, float]:
+    """motor -> the torque [N m] (force [N] for a slide) it gives to hold the robot at rest in
+    `qpos` [nq] (the home keyframe: the grasp posture, the object in the hands): gravity on the
+    links through the joint-space bias forces, and the object's weight on its holding hands,
+    shared equally. What the legs give depends on the ground's forces too; it is meant for
+    the motors above the hands."""
+    data = mujoco.MjData(model)
+    data.qpos[:] = qpos
+    mujoco.mj_forward(model, data)
+    torques = data.qfrc_bias.copy()
+    body = model.body(config.name).id
+    jacobian = np.zeros((3, model.nv))
+    for hand in config.hands:
+        mujoco.mj_jac(model, data, jacobian, None, data.xpos[body], model.body(hand).id)
+        torques -= jacobian.T @ (GRAVITY * config.mass / len(config.hands))
+    return {m: float(torques[model.joint(m).dofadr[0]]) for m in robot.motors}
+
+
 def _reach(
     model: mujoco.MjModel, data: mujoco.MjData, robot: Robot, targets: dict[str, np.ndarray]
 ) -> dict[str, float]:

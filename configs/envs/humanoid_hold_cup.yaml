@@ -10,6 +10,7 @@ held_object:
   held_position: [0.2, 0.11, 0.12]
   hands: {left_hand: [0.0, 0.06, 0.0]}
   grip_force: 8.0
+  compensate_gravity: false  # the paper's controller: the posture alone
   spill_tilt: 0.4
 rewards:
   scales: {object_held: 0.5, object_offset: -5.0, object_tilt: -1.0}

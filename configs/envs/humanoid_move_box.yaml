@@ -9,5 +9,6 @@ held_object:
   held_position: [0.2, 0.0, 0.15]
   hands: {left_hand: [0.0, 0.145, 0.0], right_hand: [0.0, -0.145, 0.0]}
   grip_force: 15.0
+  compensate_gravity: false  # the paper's controller: the posture alone
 rewards:
   scales: {object_held: 0.5, object_offset: -5.0}

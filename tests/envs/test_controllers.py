@@ -70,3 +70,30 @@ def test_a_shared_motor_gets_the_controllers_action_once_and_the_free_arm_is_kep
         i = robot.motors.index(motor)
         assert target[i] == pytest.approx(env.posture.get(motor, env.default_pose[i]))
     env.close()
+
+
+def held_still(name: str, compensate: bool) -> tuple[float, float]:
+    """(the largest |angle - grasp posture| [rad] of the holding arm's motors, the cup's
+    tilt [rad]) after 0.5 s of robots standing with the cup on zero actions elsewhere."""
+    env = make(name, num_envs=2, seed=0, held_object={"compensate_gravity": compensate})
+    env.reset(seed=0)
+    controller = grasp_controller(env)
+    actions = np.zeros((2, env.robot.num_motors))
+    for agent, action in controller({a: np.zeros((2, 1)) for a in controller.agents}).items():
+        actions[:, env.robot.motor_indices(agent)] += action
+    for _ in range(25):
+        *_, info = env.step(actions)
+    q, _ = env.kinematics.joints()
+    held = [m for m in env.posture if m in env.robot.branches[controller.agents[0]]]
+    sag = max(abs(q[:, env.robot.motors.index(m)] - env.posture[m]).max() for m in held)
+    env.close()
+    return float(sag), float(info["object_tilt"].max())
+
+
+@pytest.mark.parametrize("name", ["humanoid_hold_cup_flat", "g1_hold_cup_flat"])
+def test_gravity_compensation_holds_the_posture_where_a_plain_hold_sags(name):
+    if name.startswith("g1"):
+        needs_real_robots()
+    plain_sag, plain_tilt = held_still(name, compensate=False)
+    sag, tilt = held_still(name, compensate=True)
+    assert sag < plain_sag / 2 and tilt < plain_tilt
