@@ -1,5 +1,5 @@
 """The training-time connection strength from some branches to others, against env steps, for
-several DEMOS runs on shared axes (docs/RESULTS.md's "why" runs): the mean over the (source,
+several DEMOS runs on shared axes (docs/results/claim-3.md's "why" runs): the mean over the (source,
 target) pairs of each run's relative `connection/i->j` (C_ij / C_jj) and absolute
 `strength/i->j` (C_ij) columns in metrics.csv, one panel each; runs with the same label (the
 run name without its `-s<seed>`) drawn as their mean with the spread.

@@ -1,5 +1,6 @@
-"""Summarizes the runs of benchmarks/decoupling_runs.sh as the tables of docs/RESULTS.md's
-"Decoupling" section, and draws the mean C_ij / C_jj of each env over its seeds.
+"""Summarizes the runs of benchmarks/decoupling_runs.sh as the tables of docs/results/claim-2.md
+and claim-3.md ("The paper's rule on three seeds of each robot"), and draws the mean
+C_ij / C_jj of each env over its seeds.
 
     python benchmarks/decoupling_report.py RUNS_DIR [--figures docs/figures]
 

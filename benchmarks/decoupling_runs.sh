@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The runs behind docs/RESULTS.md's "Decoupling": DEMOS on each terrain robot over seeds,
+# The runs behind docs/results/claim-2.md and claim-3.md: DEMOS on each terrain robot over seeds,
 # then `mademos decouple` at the paper's eta = 0.04 and `mademos eval` of the last and the
 # decoupled checkpoint on the same 64 robots.
 #

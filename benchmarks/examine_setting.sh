@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 35's rule for a DEMOS setting that splits the humanoid: train it over seeds on the
+# The defaults rule for a DEMOS setting that splits the humanoid: train it over seeds on the
 # three terrain robots and examine claims 1-3 on each run with split.sh (the last policy, the
 # paper's eta rule and the paper's subsets, each evaluated; the humanoid's subsets also on its
 # transfer tasks). Claim 1 reads the last policies against the comparison's PPO and MAPPO.

@@ -1,4 +1,4 @@
-"""Summarizes `mademos robustness` sweeps as docs/RESULTS.md's robustness tables and one figure
+"""Summarizes `mademos robustness` sweeps as docs/results/claim-4.md's tables and one figure
 (the paper's robustness figure: one panel per broken motor and malfunction).
 
     python benchmarks/robustness_report.py SWEEP_DIR [SWEEP_DIR ...] [--figure FILE]

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 35's evaluation-only experiments on one DEMOS run (docs/RESULTS.md, "Why the humanoid's
+# The evaluation-only experiments on one DEMOS run (docs/results/claim-3.md, "Why the humanoid's
 # legs keep acting on its arms"): the last policy, the paper's eta rule, the per-connection
 # ablation and the paper's subsets made by hand, each evaluated (64 robots, one 20 s episode,
 # seed 1, return by term); the paper's subsets also on the transfer tasks. Each decouple

@@ -1,5 +1,5 @@
-"""The tables of docs/RESULTS.md's "Why the humanoid's legs keep acting on its arms" from the
-JSON that `benchmarks/split.sh` (or the same commands by hand) wrote into one
+"""The tables of docs/results/claim-3.md's "Why the humanoid's legs keep acting on its arms"
+from the JSON that `benchmarks/split.sh` (or the same commands by hand) wrote into one
 directory per run:
 
     python benchmarks/split_report.py SPLIT_DIR [SPLIT_DIR ...]

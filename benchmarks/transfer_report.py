@@ -1,4 +1,4 @@
-"""Summarizes `mademos transfer` results over seeds as docs/RESULTS.md's claim-5 table.
+"""Summarizes `mademos transfer` results over seeds as the table of docs/results/claim-5.md.
 
     python benchmarks/transfer_report.py RUN [RUN ...] [--skip-suffix own_arms]
 
