@@ -89,7 +89,8 @@ def test_its_record_is_the_packages_even_after_the_weights_were_cached(shipped):
 
 def test_the_terrain_envs_ship_a_policy():
     terrain = {"humanoid_terrain", "quadruped_terrain", "quadruped_arm_terrain"}
-    assert terrain <= set(pretrained.names())
+    real = {"go1_terrain", "g1_terrain", "b1_z1_terrain"}  # the paper's three kinds, real ones
+    assert terrain | real <= set(pretrained.names())
 
 
 @pytest.mark.parametrize("name", pretrained.names())
