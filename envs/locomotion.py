@@ -356,26 +356,8 @@ class LocomotionEnv(SharedEnvHooks, SavedState, BreakableMotors, gym.vector.Vect
             terminated &= ~starting
             truncated &= ~starting
         done = terminated | truncated
-        info = StepInfo(
-            reward_terms=terms,
-            forward_velocity=forward_velocity,
-            target_velocity=self.commands.values[:, 0].copy(),
-            fell=fell,
-            diverged=diverged,
-            episode_length=episode.episode_step.copy(),
-        )
-        if held is not None:
-            info.update(
-                object_held=held.held,
-                dropped=~held.held,
-                spilled=held.spilled,
-                object_tilt=held.tilt,
-                object_offset=held.offset,
-                grip_force=held.force,
-            )
+        info = self._step_info(terms, forward_velocity, fell, diverged, held)
         obs = episode.obs
-        if np.count_nonzero(fell):  # before the resets below, which change the state
-            info["fall_causes"] = self.fall_causes()
         if np.count_nonzero(done):
             ids = np.flatnonzero(done)
             if not self._next_step:
@@ -398,6 +380,36 @@ class LocomotionEnv(SharedEnvHooks, SavedState, BreakableMotors, gym.vector.Vect
         if self.curriculum is not None:
             info["terrain_level"] = self.curriculum.levels.astype(np.float64)
         return obs.copy(), reward, terminated, truncated, info
+
+    def _step_info(
+        self,
+        terms: dict[str, np.ndarray],
+        forward_velocity: np.ndarray,
+        fell: np.ndarray,
+        diverged: np.ndarray,
+        held: ObjectQuantities | None,
+    ) -> StepInfo:
+        """This step's info, before the resets of robots whose episode ended."""
+        info = StepInfo(
+            reward_terms=terms,
+            forward_velocity=forward_velocity,
+            target_velocity=self.commands.values[:, 0].copy(),
+            fell=fell,
+            diverged=diverged,
+            episode_length=self.episode.episode_step.copy(),
+        )
+        if held is not None:
+            info.update(
+                object_held=held.held,
+                dropped=~held.held,
+                spilled=held.spilled,
+                object_tilt=held.tilt,
+                object_offset=held.offset,
+                grip_force=held.force,
+            )
+        if np.count_nonzero(fell):  # from the state the robots fell in
+            info["fall_causes"] = self.fall_causes()
+        return info
 
     def render(self) -> tuple[np.ndarray, ...] | None:
         """One RGB frame [H, W, 3] uint8 per robot, each from a camera following it (in
