@@ -241,25 +241,16 @@ def decouple_run(
     files = RunDir(run_dir)
     rule = _rule(criterion, cut, keep, eta, eta_motor, max_loss)
     run = load_run(run_dir)
-    if not algorithm(run.config.algo).measures_connections:
-        raise MademosError(
-            f"decouple {files.path}: a {run.config.algo} run has no connections between "
-            "branches to cut; decoupling needs a demos run"
-        )
-    eta = run.config.demos.threshold if eta is None else eta
-    if eta < 0 or (eta_motor is not None and eta_motor < 0):
-        raise MademosError(f"decouple: thresholds must be >= 0, got eta {eta}, motor {eta_motor}")
-    if p is not None and p < 1:
-        raise MademosError(f"decouple: p must be >= 1, got {p}")
+    eta = _checked_thresholds(files, run, eta, eta_motor, p)
     actor = run.actor_critic.actor
     agents = list(actor.agents)
-    costs = None
     # a mask by hand is checked before anything is measured: a typo fails at once
     by_hand = None
     if rule in ("cut", "keep"):
         by_hand = _by_hand(actor.branch_motors, actor.mask, agents, cut, keep)
     measured = measure_connections(run, num_envs, steps, seed, p)
     relative = relative_strength(measured.strength)
+    costs = None
     if by_hand is not None:
         result = by_hand
     elif rule in EVALUATED:
@@ -269,18 +260,14 @@ def decouple_run(
             costs = joint_cuts(run, relative, max_loss, num_envs, steps, seed, episodes)
         result = _cheap_cut(actor.branch_motors, actor.mask, agents, costs, max_loss)
     else:
-        try:
-            result = decouple(
-                relative, actor.branch_motors, eta, measured.motor, eta_motor, mask=actor.mask
-            )
-        except ValueError as err:
-            raise MademosError(f"decouple {files.path}: {err}") from err
+        result = _by_strength(files, relative, actor, eta, measured.motor, eta_motor)
+    evaluated = rule in EVALUATED
     record = {
         "rule": rule,
         "eta": eta if rule == "strength" else None,
         "eta_motor": eta_motor,
-        "max_loss": max_loss if rule in EVALUATED else None,
-        "episodes": episodes if rule in EVALUATED else None,
+        "max_loss": max_loss if evaluated else None,
+        "episodes": episodes if evaluated else None,
         "p": run.config.demos.p if p is None else p,
         "num_envs": num_envs,
         "steps": steps,
@@ -292,6 +279,40 @@ def decouple_run(
     }
     _write(files, record, result.mask, actor.branch_motors, eta)
     return record
+
+
+def _checked_thresholds(
+    files: RunDir, run: LoadedRun, eta: float | None, eta_motor: float | None, p: float | None
+) -> float:
+    """eta (the run's `demos.threshold` where not given) after checking that the run has
+    connections to cut and that the thresholds and p make sense."""
+    if not algorithm(run.config.algo).measures_connections:
+        raise MademosError(
+            f"decouple {files.path}: a {run.config.algo} run has no connections between "
+            "branches to cut; decoupling needs a demos run"
+        )
+    eta = run.config.demos.threshold if eta is None else eta
+    if eta < 0 or (eta_motor is not None and eta_motor < 0):
+        raise MademosError(f"decouple: thresholds must be >= 0, got eta {eta}, motor {eta_motor}")
+    if p is not None and p < 1:
+        raise MademosError(f"decouple: p must be >= 1, got {p}")
+    return eta
+
+
+def _by_strength(
+    files: RunDir,
+    relative: torch.Tensor,
+    actor: Any,
+    eta: float,
+    motor: torch.Tensor,
+    eta_motor: float | None,
+) -> Decoupling:
+    """The paper's rule: cut every i -> j with C_ij / C_jj [b, b] under eta (and, with
+    `eta_motor`, every shared motor's output with S_im / S_m [b, n] under it)."""
+    try:
+        return decouple(relative, actor.branch_motors, eta, motor, eta_motor, mask=actor.mask)
+    except ValueError as err:
+        raise MademosError(f"decouple {files.path}: {err}") from err
 
 
 def _cheap_cut(
