@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -17,6 +18,10 @@ CUSTOM = "terrain"  # make("terrain", urdf=PATH): any URDF on the default terrai
 BASE_OF_CUSTOM = "_terrain"
 # env config sections that describe one robot: dropped when an env is given another robot
 ROBOT_SPECIFIC = ("branches", "feet", "default_angles", "base_height", "gait", "termination")
+# an env file's section of training settings, as a training config file writes them (e.g.
+# `runner: {total_steps: ...}`): what this env needs to learn, under whatever the user gives
+TRAINING_SECTION = "train"
+NOT_TRAINING_SETTINGS = ("algo", "env", "env_name")
 
 
 def load_env_dict(name_or_path: str | Path) -> dict[str, Any]:
@@ -38,6 +43,25 @@ def load_env_dict(name_or_path: str | Path) -> dict[str, Any]:
     return data
 
 
+def training_defaults(name: str) -> dict[str, Any]:
+    """The training settings env `name`'s file gives (its `train:` section, `extends:`
+    resolved; empty where it gives none), nested as in a training config file."""
+    data = load_env_dict(BASE_OF_CUSTOM if name == CUSTOM else name)
+    section = data.get(TRAINING_SECTION) or {}
+    if not isinstance(section, Mapping):
+        raise ConfigError(
+            f"env '{name}': `{TRAINING_SECTION}:` must be a mapping of training settings "
+            f"(e.g. runner: {{total_steps: 30000000}}), got {section!r}"
+        )
+    named = [key for key in NOT_TRAINING_SETTINGS if key in section]
+    if named:
+        raise ConfigError(
+            f"env '{name}': `{TRAINING_SECTION}:` sets how to train on the env; it cannot name "
+            f"{', '.join(named)}"
+        )
+    return dict(section)
+
+
 def env_config(name: str, overrides: dict[str, Any] | None = None) -> EnvConfig:
     """The typed config of env `name` with nested `overrides` merged in.
 
@@ -54,6 +78,7 @@ def env_config(name: str, overrides: dict[str, Any] | None = None) -> EnvConfig:
     if urdf is not None:
         overrides["robot"] = str(urdf)
     data = load_env_dict(BASE_OF_CUSTOM if name == CUSTOM else name)
+    data.pop(TRAINING_SECTION, None)
     robot = overrides.get("robot")
     if robot is not None and robot != data.get("robot", EnvConfig.robot):
         data = {key: value for key, value in data.items() if key not in ROBOT_SPECIFIC}

@@ -127,7 +127,7 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
         "--steps",
         type=positive_int,
         help="total environment steps, rounded up to whole iterations (default: the "
-        f"config's, {TRAIN_STEPS:,})",
+        f"config's, {TRAIN_STEPS:,} unless the env's file asks for more)",
     )
     parser.add_argument(
         "--seed", type=int, help="seeds the env, torch and minibatch order (default: 0)"

@@ -1,7 +1,8 @@
 """The typed training config, resolved from defaults, YAML files and command-line overrides.
 
 Resolution order (later wins): dataclass defaults (the paper's values; the algorithm's actor
-sizes from `algos.registry`) -> --config FILE -> --num-envs/--steps/--seed -> --set key=value.
+sizes from `algos.registry`) -> the env file's `train:` section (e.g. a longer budget for a
+robot that needs it) -> --config FILE -> --num-envs/--steps/--seed -> --set key=value.
 No YAML file restates a default: `mademos config` prints the resolved whole.
 The env's part (`env`, overridden as `--set env.terrain.min_step=...`) is resolved on top of
 the registered env `env_name` once, here; a run records the result, so that loading or
@@ -25,7 +26,7 @@ from mademos.algos.torch_runtime import PRECISIONS
 from mademos.config import build, load_yaml, merge, set_dotted, to_dict
 from mademos.defaults import DEFAULT_ENV, TRAIN_ROBOTS, TRAIN_STEPS
 from mademos.envs.config import EnvConfig
-from mademos.envs.registry import env_config
+from mademos.envs.registry import env_config, training_defaults
 from mademos.errors import ConfigError
 from mademos.training.old_records import upgrade_config
 
@@ -253,6 +254,8 @@ def resolve(
     algo = algo or given.get("algo") or DEFAULT_ALGO
     env = env or given.get("env_name") or DEFAULT_ENV
     algorithm(algo)  # a clear error before any file is read for it
+    # the env file's training settings (what the env needs to learn) under everything given
+    given = merge(training_defaults(env), given)
     data = overridden(merge(given, {"algo": algo, "env_name": env}), flags, assignments)
     data.pop("record", None)  # written by the run that starts from this config
     overrides = data.pop("env", None) or {}
