@@ -338,7 +338,7 @@ env:
   last_action: applied
 runner:
   num_envs: 512
-  total_steps: 20000000
+  total_steps: 40000000
   seed: 0
   save_interval: 50
   keep_checkpoints: 3
